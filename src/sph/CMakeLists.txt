@@ -3,6 +3,10 @@
 add_library(sphModels SHARED
     kernels/kernels.C
     geometry/geometry.C
+    boundaries/patchFootprint.C
+    boundaries/function1.C
+    boundaries/inletProfile.C
+    boundaries/openBoundary.C
     particles/particleFields.C
     neighbours/cellList.C
     solver/sphModel.C
@@ -10,6 +14,8 @@ add_library(sphModels SHARED
     io/particleIO.C
     timeIntegration/runTime.C
     setup/latticeFill.C
+    functionObjects/functionObject.C
+    functionObjects/openBoundaryFlux.C
 )
 target_include_directories(sphModels PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/kernels
@@ -23,5 +29,6 @@ target_include_directories(sphModels PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/io
     ${CMAKE_CURRENT_SOURCE_DIR}/timeIntegration
     ${CMAKE_CURRENT_SOURCE_DIR}/setup
+    ${CMAKE_CURRENT_SOURCE_DIR}/functionObjects
 )
 target_link_libraries(sphModels PUBLIC sphCore OpenMP::OpenMP_CXX PkgConfig::HDF5)

@@ -14,6 +14,7 @@ Description
 \*---------------------------------------------------------------------------*/
 #include "argList.H"
 #include "error.H"
+#include "functionObject.H"
 #include "particleIO.H"
 #include "runTime.H"
 #include "sphModel.H"
@@ -43,7 +44,7 @@ std::string hms(double s)
 }
 
 //- Map the phase and patch indices of a particle file onto the model's order
-void matchNames(const particleFileMeta& meta, particleFields& P, const sphModel& model, const fs::path& file)
+void matchNames(particleFileMeta& meta, particleFields& P, const sphModel& model, const fs::path& file)
 {
     std::vector<int> phaseMap(meta.phases.size(), -1), patchMap(meta.patches.size(), -1);
     for (std::size_t i = 0; i < meta.phases.size(); ++i)
@@ -56,19 +57,29 @@ void matchNames(const particleFileMeta& meta, particleFields& P, const sphModel&
     }
     for (std::size_t i = 0; i < meta.patches.size(); ++i)
     {
-        patchMap[i] = model.wallIndex(meta.patches[i]);
+        patchMap[i] = model.patchIndex(meta.patches[i]);
         if (patchMap[i] < 0)
-            fatalError("Particle file " + file.string() + " holds wall '" + meta.patches[i]
-                       + "' that system/sphSetParticlesDict does not define: re-run sphSetParticles", "sphFoam");
+            fatalError("Particle file " + file.string() + " holds patch '" + meta.patches[i]
+                       + "' that system/sphSetParticlesDict does not define (walls, openBoundaries): re-run "
+                       "sphSetParticles", "sphFoam");
     }
     if (meta.dimension != model.dim)
         fatalError(msg() << "Particle file " << file << " is " << meta.dimension << "D but the case is "
                    << model.dim << "D: re-run sphSetParticles", "sphFoam");
     for (std::size_t i = 0; i < P.size(); ++i)
     {
-        if (P.kind[i] == std::int32_t(particleKind::wall)) P.patch[i] = patchMap.at(P.patch[i]);
-        else P.phase[i] = phaseMap.at(P.phase[i]);
+        if (P.patch[i] >= 0) P.patch[i] = patchMap.at(P.patch[i]);
+        if (P.kind[i] != std::int32_t(particleKind::wall)) P.phase[i] = phaseMap.at(P.phase[i]);
+        const bool buffer = P.kind[i] == std::int32_t(particleKind::inletBuffer)
+                         || P.kind[i] == std::int32_t(particleKind::outletBuffer);
+        if (buffer && (P.patch[i] < int(model.walls.size())))
+            fatalError(msg() << "Particle file " << file << " holds an open-boundary buffer particle (id " << P.id[i]
+                       << ") whose patch is not an open boundary of system/sphSetParticlesDict: re-run sphSetParticles",
+                       "sphFoam");
     }
+    meta.phases.clear();
+    for (const auto& ph : model.phases) meta.phases.push_back(ph.name);
+    meta.patches = model.patchNames();
 }
 
 } // namespace
@@ -94,11 +105,28 @@ int main(int argc, char** argv)
         std::cout << "Threads: " << omp_get_max_threads() << " (OMP_NUM_THREADS)\n\n";
         model.report(std::cout);
 
+        functionObjectList functions(rt.controlDict());
         if (args.found("postProcess"))
         {
-            const dictionary* fo = rt.controlDict().findDict("functions");
-            std::cout << "postProcess: " << (fo ? fo->toc().size() : 0)
-                      << " function objects in controlDict; none of this version's types to execute\n\nEnd\n\n";
+            const auto times = listTimes(caseDir);
+            std::cout << "postProcess: " << functions.size() << " function objects on " << times.size()
+                      << " written times\n";
+            bool first = true;
+            for (const auto& [t, name] : times)
+            {
+                particleFields P;
+                particleFileMeta meta;
+                const fs::path file = caseDir / name / "particles.hdf";
+                readParticleFile(file, P, meta);
+                matchNames(meta, P, model, file);
+                P.nOwned = P.size();
+                const runState state{caseDir, model, P, meta.time, meta.timeIndex, meta.boundaryState};
+                std::cout << "Time = " << name << "\n";
+                if (first) functions.start(state);
+                else functions.postProcessTime(state);
+                first = false;
+            }
+            std::cout << "\nEnd\n\n";
             return 0;
         }
 
@@ -117,7 +145,13 @@ int main(int argc, char** argv)
                   << P.size() << " particles)\n\n";
 
         sphSolver solver(model, P);
+        solver.setTime(meta.time);
+        if (meta.nextId >= 0) solver.setNextId(meta.nextId);
+        solver.setBoundaryState(meta.boundaryState);
         if (!meta.evaluated) solver.initialise();
+        std::vector<double> boundaryState = solver.boundaryState();
+        auto state = [&]() { return runState{caseDir, model, P, rt.value(), rt.timeIndex(), boundaryState}; };
+        functions.start(state());
         std::cout << "Memory: " << solver.bytesPerParticle() << " bytes per particle\n\n";
         std::cout << "Starting time loop\n\n";
 
@@ -139,6 +173,7 @@ int main(int argc, char** argv)
             if (steps == 0) dtReference = dtStable;
             solver.step(dt);
             rt.advance(dt);
+            solver.setTime(rt.value());
             solver.checkStability(dtStable, dtReference, lastWrite);
             dtLast = dt;
             ++steps;
@@ -169,6 +204,20 @@ int main(int argc, char** argv)
                         std::cout << "\n";
                     }
                 }
+                if (!model.openBoundaries.empty())
+                {
+                    const auto& c = solver.boundaryCounters();
+                    std::cout << "Open boundaries: inlet buffer " << s.nInletBuffer << "  outlet buffer "
+                              << s.nOutletBuffer << "  next id " << solver.nextId() << "\n";
+                    for (std::size_t b = 0; b < model.openBoundaries.size(); ++b)
+                    {
+                        const auto& ob = model.openBoundaries[b];
+                        scalar in = 0, out = 0;
+                        for (std::size_t k = 0; k < model.phases.size(); ++k) { in += c.in[b][k]; out += c.toOutlet[b][k]; }
+                        std::cout << "    " << ob.name << (ob.isInlet() ? "  mass in " : "  mass out ")
+                                  << (ob.isInlet() ? in : out) << " (total)\n";
+                    }
+                }
                 if (s.nInsideWalls || s.nEscapedTotal)
                     std::cout << "Boundary check: " << s.nInsideWalls << " fluid particles behind a wall surface ("
                               << s.nThroughWallLayer << " past the first wall-particle layer), "
@@ -184,12 +233,19 @@ int main(int argc, char** argv)
                 meta.time = rt.value();
                 meta.timeIndex = rt.timeIndex();
                 meta.evaluated = true;
+                meta.nextId = solver.nextId();
+                meta.boundaryState = solver.boundaryState();
                 const std::string name = rt.writeTimeName(rt.value());
                 writeTimeDirectory(caseDir, name, P, meta, true, rt.writeVtp());
                 rt.purge(listTimes(caseDir));
                 writeSeriesIndices(caseDir);
                 lastWrite = name;
                 std::cout << "Writing time " << name << "\n" << std::endl;
+            }
+            if (functions.size())
+            {
+                boundaryState = solver.boundaryState();
+                functions.afterStep(state(), rt.writeTime());
             }
         }
 

@@ -40,7 +40,7 @@ int main(int argc, char** argv)
         meta.dx = model.dx;
         meta.evaluated = false;
         for (const auto& ph : model.phases) meta.phases.push_back(ph.name);
-        for (const auto& w : model.walls) meta.patches.push_back(w.name);
+        meta.patches = model.patchNames();
         const std::string name = rt.timeName(rt.startTime());
         removeIncompleteWrites(caseDir);
         writeTimeDirectory(caseDir, name, P, meta, true, rt.writeVtp());

@@ -108,6 +108,27 @@ void writeScalarAttr(hid_t loc, const char* name, T value)
     H5Awrite(attr, h5type<T>(), &value);
 }
 
+void writeDoubleListAttr(hid_t loc, const char* name, const std::vector<double>& values)
+{
+    const hsize_t n = values.size();
+    h5 space(n ? H5Screate_simple(1, &n, nullptr) : H5Screate(H5S_NULL), H5Sclose);
+    h5 attr(H5Acreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (n) H5Awrite(attr, H5T_NATIVE_DOUBLE, values.data());
+}
+
+std::vector<double> readDoubleListAttr(hid_t loc, const char* name)
+{
+    std::vector<double> out;
+    if (H5Aexists(loc, name) <= 0) return out;
+    h5 attr(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
+    h5 space(H5Aget_space(attr), H5Sclose);
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    if (n <= 0) return out;
+    out.resize(std::size_t(n));
+    H5Aread(attr, H5T_NATIVE_DOUBLE, out.data());
+    return out;
+}
+
 //- 1 + the largest id of particles [0, n): the next id when a file does not say
 label idAfterLargest(const particleFields& P, std::size_t n)
 {
@@ -242,6 +263,7 @@ void writeVTKHDF(const fs::path& file, particleFields& P, const particleFileMeta
         writeScalarAttr<double>(g, "time", meta.time);
         writeScalarAttr<std::int64_t>(g, "timeIndex", meta.timeIndex);
         writeScalarAttr<std::int64_t>(g, "nextId", meta.nextId >= 0 ? meta.nextId : idAfterLargest(P, P.nOwned));
+        writeDoubleListAttr(g, "boundaryState", meta.boundaryState);
     }
     H5Fflush(f, H5F_SCOPE_GLOBAL);
 }
@@ -410,6 +432,7 @@ void readParticleFile(const fs::path& file, particleFields& P, particleFileMeta&
     meta.timeIndex = readScalarAttr<std::int64_t>(g, "timeIndex", file);
     meta.nextId = H5Aexists(g, "nextId") > 0 ? label(readScalarAttr<std::int64_t>(g, "nextId", file))
                                               : idAfterLargest(P, P.size());
+    meta.boundaryState = readDoubleListAttr(g, "boundaryState");
 }
 
 void writeTimeDirectory(const fs::path& caseDir, const std::string& timeName, particleFields& P,

@@ -24,7 +24,8 @@ Description
     carries attributes: phases, patches (names), dimension, dx, evaluated (1 if the
     accelerations are those of the integrator, 0 for a set-up state), time, timeIndex
     and nextId (the next unique particle id: ids are never reused, also after the
-    particle with the largest id is deleted; files without it: 1 + the largest id).
+    particle with the largest id is deleted; files without it: 1 + the largest id)
+    and boundaryState (doubles the open boundaries carry across a restart).
 \*---------------------------------------------------------------------------*/
 #pragma once
 
@@ -52,6 +53,9 @@ struct particleFileMeta
     //  known, then 1 + the largest id written (and, on reading a file without the
     //  attribute, 1 + the largest id read)
     label nextId = -1;
+    //- State of the open boundaries that a restart needs (the relaxed reference
+    //  velocity of each characteristic outlet): /sph4foam attribute boundaryState
+    std::vector<double> boundaryState;
 };
 
 //- Write particles [0, nOwned) to <dir>/particles.hdf (and .vtp if asked)

@@ -72,7 +72,7 @@ void cellList::sortOwned(particleFields& P)
     ghostStart_.assign(nCells() + 1, 0);
     fluidPrefix_.assign(nOwned_ + 1, 0);
     for (std::size_t i = 0; i < nOwned_; ++i)
-        fluidPrefix_[i + 1] = fluidPrefix_[i] + (P.kind[i] == std::int32_t(particleKind::fluid));
+        fluidPrefix_[i + 1] = fluidPrefix_[i] + (P.kind[i] != std::int32_t(particleKind::wall));
     fluidPrefix_.resize(nOwned_ + 1);
 }
 
@@ -80,7 +80,7 @@ void cellList::indexGhostFluid(const particleFields& P)
 {
     fluidPrefix_.resize(nOwned_ + 1);
     for (std::size_t i = nOwned_; i < P.size(); ++i)
-        fluidPrefix_.push_back(fluidPrefix_.back() + (P.kind[i] == std::int32_t(particleKind::fluid)));
+        fluidPrefix_.push_back(fluidPrefix_.back() + (P.kind[i] != std::int32_t(particleKind::wall)));
 }
 
 std::size_t cellList::makePeriodicGhosts(particleFields& P)

@@ -88,6 +88,38 @@ public:
 
     const std::vector<std::uint32_t>& ghostSource() const { return ghostSource_; }
 
+    //- fn(b, r2) for every particle b (owned and ghost, any kind) within R of the
+    //  point (x, y, z), in index order (the open boundaries' mirror points)
+    template<class Fn>
+    void forEachNear(scalar x, scalar y, scalar z, Fn&& fn, const particleFields& P) const
+    {
+        const int k = cellsPerSupport, zr = dim_ == 3 ? k : 0;
+        const int cx = cellCoord(x, 0), cy = cellCoord(y, 1), cz = cellCoord(z, 2);
+        const int x0 = std::max(cx - k, 0), x1 = std::min(cx + k, n_[0] - 1);
+        const scalar R2 = R_*R_;
+        for (int pass = 0; pass < 2; ++pass)
+            for (int dz = -zr; dz <= zr; ++dz)
+            {
+                const int iz = cz + dz;
+                if (iz < 0 || iz >= n_[2]) continue;
+                for (int dy = -k; dy <= k; ++dy)
+                {
+                    const int iy = cy + dy;
+                    if (iy < 0 || iy >= n_[1]) continue;
+                    const std::int64_t row = std::int64_t(n_[0])*(iy + std::int64_t(n_[1])*iz);
+                    const std::uint32_t b0 = pass == 0 ? ownedStart_[row + x0] : std::uint32_t(nOwned_ + ghostStart_[row + x0]);
+                    const std::uint32_t b1 = pass == 0 ? ownedStart_[row + x1 + 1]
+                                                       : std::uint32_t(nOwned_ + ghostStart_[row + x1 + 1]);
+                    for (std::uint32_t b = b0; b < b1; ++b)
+                    {
+                        const scalar ddx = x - P.xp[b], ddy = y - P.yp[b], ddz = dim_ == 3 ? z - P.zp[b] : scalar(0);
+                        const scalar r2 = ddx*ddx + ddy*ddy + ddz*ddz;
+                        if (r2 < R2) fn(b, r2);
+                    }
+                }
+            }
+    }
+
     //- Neighbour lists of the owned particles: start_[a] .. start_[a+1] into nbr_.
     //  For wall particles only fluid neighbours are stored (walls interact with
     //  fluid only). Indices only; values(a) are left zero.
@@ -102,7 +134,9 @@ public:
     template<class Init, class Batch, class Finish>
     void buildNeighbourLists(const particleFields& P, Init&& init, Batch&& batch, Finish&& finish);
 
-    //- Number of fluid neighbours of a: they are the first ones of its list
+    //- Number of fluid neighbours of a: they are the first ones of its list.
+    //  "Fluid" here is every kind but walls: fluid and open-boundary buffer
+    //  particles (buffers take part in every sum as particles of their phase)
     std::uint32_t nFluidNeighbours(std::size_t a) const { return nFluid_[a]; }
 
     const std::uint32_t* begin(std::size_t a) const { return nbr_.data() + start_[a]; }

@@ -9,7 +9,8 @@ namespace sph
 {
 
 // The candidates b0 .. b0+len-1 of particle a that lie within R (squared: R2),
-// appended to the fluid group (candF/r2F) or, unless onlyFluid, the other group
+// appended to the fluid group (candF/r2F: fluid and open-boundary buffer
+// particles, every kind but walls) or, unless onlyFluid, the other group
 // (candO/r2O), in index order. With AVX-512 eight candidates are tested and
 // compressed at once; otherwise a branch-free scalar loop does it. Internal
 // linkage: each translation unit keeps the variant it was compiled for.
@@ -19,12 +20,12 @@ static inline void compactRange(scalar xa, scalar ya, scalar za, std::uint32_t a
                          std::uint32_t* __restrict candF, scalar* __restrict r2F, std::size_t& nF,
                          std::uint32_t* __restrict candO, scalar* __restrict r2O, std::size_t& nO)
 {
-    const std::int32_t fluidKind = std::int32_t(particleKind::fluid);
+    const std::int32_t wallKind = std::int32_t(particleKind::wall);
     std::uint32_t j = 0;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
     const __m512d vxa = _mm512_set1_pd(xa), vya = _mm512_set1_pd(ya), vza = _mm512_set1_pd(za);
     const __m512d vR2 = _mm512_set1_pd(R2);
-    const __m256i vFluid = _mm256_set1_epi32(fluidKind), va = _mm256_set1_epi32(std::int32_t(a));
+    const __m256i vWall = _mm256_set1_epi32(wallKind), va = _mm256_set1_epi32(std::int32_t(a));
     const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __mmask8 otherAllowed = onlyFluid ? 0 : 0xFF;
     for (; j + 8 <= len; j += 8)
@@ -36,7 +37,7 @@ static inline void compactRange(scalar xa, scalar ya, scalar za, std::uint32_t a
         const __m512d r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
         const __m256i idx = _mm256_add_epi32(_mm256_set1_epi32(std::int32_t(b)), lane);
         const __mmask8 in = _mm512_cmp_pd_mask(r2, vR2, _CMP_LT_OQ) & ~_mm256_cmpeq_epi32_mask(idx, va);
-        const __mmask8 fl = _mm256_cmpeq_epi32_mask(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(kind + b)), vFluid);
+        const __mmask8 fl = _mm256_cmpneq_epi32_mask(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(kind + b)), vWall);
         const __mmask8 mF = in & fl, mO = in & ~fl & otherAllowed;
         _mm256_mask_compressstoreu_epi32(candF + nF, mF, idx);
         _mm512_mask_compressstoreu_pd(r2F + nF, mF, r2);
@@ -62,7 +63,7 @@ static inline void compactRange(scalar xa, scalar ya, scalar za, std::uint32_t a
     {
         const std::uint32_t b = b0 + j + k;
         const bool in = d2[k] < R2 && b != a;
-        const bool fl = kind[b] == fluidKind;
+        const bool fl = kind[b] != wallKind;
         candF[nF] = b; r2F[nF] = d2[k]; nF += in && fl;
         candO[nO] = b; r2O[nO] = d2[k]; nO += in && !fl && !onlyFluid;
     }
@@ -80,7 +81,6 @@ void cellList::buildNeighbourLists(const particleFields& P, Init&& init, Batch&&
     std::vector<std::size_t> threadCount(nt + 1, 0);
     const scalar R2 = R_*R_;
     const std::int32_t wallKind = std::int32_t(particleKind::wall);
-    const std::int32_t fluidKind = std::int32_t(particleKind::fluid);
     const scalar* __restrict xp = P.xp.data();
     const scalar* __restrict yp = P.yp.data();
     const scalar* __restrict zp = P.zp.data();
@@ -92,12 +92,12 @@ void cellList::buildNeighbourLists(const particleFields& P, Init&& init, Batch&&
     split[0] = 0;
     {
         std::size_t total = 0;
-        for (std::size_t a = 0; a < n; ++a) total += kind[a] == fluidKind ? 4 : 1;
+        for (std::size_t a = 0; a < n; ++a) total += kind[a] != wallKind ? 4 : 1;
         std::size_t acc = 0;
         int t = 1;
         for (std::size_t a = 0; a < n && t < nt; ++a)
         {
-            acc += kind[a] == fluidKind ? 4 : 1;
+            acc += kind[a] != wallKind ? 4 : 1;
             while (t < nt && acc*nt >= total*std::size_t(t)) split[t++] = a + 1;
         }
     }

@@ -33,7 +33,7 @@ struct wallRegion
 void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields& P, std::ostream& os)
 {
     const dictionary setup = dictionary::read(caseDir / "system" / "sphSetParticlesDict");
-    setup.checkKeys({"dimension", "dx", "origin", "domain", "walls", "fluids"});
+    setup.checkKeys({"dimension", "dx", "origin", "domain", "walls", "fluids", "openBoundaries"});
     const int dim = model.dim;
     const scalar dx = model.dx;
     const Vec3 origin = setup.getOrDefault<Vec3>("origin", Vec3());
@@ -101,7 +101,7 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
     const Vec3 g = model.g;
     const scalar gmag = mag(g);
     const scalar cellVolume = std::pow(dx, dim);
-    std::map<int, label> countPhase, countWall;
+    std::map<int, label> countPhase, countWall, countOpen;
     std::map<int, scalar> massPhase;
 
     P.resize(0);
@@ -145,6 +145,31 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
                     }
                 }
                 if (inWall) continue;
+                // open-boundary buffers: an inlet's own phase; an outlet takes the
+                // fluid that fills it
+                int inletBuffer = -1, outletBuffer = -1;
+                for (std::size_t o = 0; o < model.openBoundaries.size(); ++o)
+                {
+                    const auto& ob = model.openBoundaries[o];
+                    const scalar sn = ob.fp.s(r);
+                    if (!ob.fp.inside(r)) continue;
+                    if (ob.isInlet() && sn < 0 && sn >= -ob.depth) { inletBuffer = int(o); break; }
+                    if (!ob.isInlet() && sn >= 0 && sn < ob.depth) { outletBuffer = int(o); break; }
+                    // past an outlet's buffer, across its footprint: left empty (it would flow out of the domain)
+                    if (!ob.isInlet() && sn >= ob.depth) { outletBuffer = -2; break; }
+                }
+                if (outletBuffer == -2) continue;
+                const int patchOffset = int(model.walls.size());
+                if (inletBuffer >= 0)
+                {
+                    const auto& ob = model.openBoundaries[inletBuffer];
+                    const taitEoS& eos = model.phases[ob.phase].eos;
+                    const scalar p = ob.pressurePrescribed ? ob.pressure.value(0) : eos.pBack;
+                    add(r, particleKind::inletBuffer, ob.phase, patchOffset + inletBuffer,
+                        ob.profile->velocity(r, 0, ob.ramp.value(0)), eos.rho(p), p);
+                    ++countOpen[inletBuffer];
+                    continue;
+                }
                 for (const auto& reg : fluids)
                 {
                     if (!reg.geom->inside(r)) continue;
@@ -156,6 +181,12 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
                         p += eos.rho0*gmag*std::max(reg.surfaceLevel - height, 0.0);
                     }
                     const scalar rho = eos.rho(p);
+                    if (outletBuffer >= 0)
+                    {
+                        add(r, particleKind::outletBuffer, reg.phase, patchOffset + outletBuffer, reg.U, rho, p);
+                        ++countOpen[outletBuffer];
+                        break;
+                    }
                     add(r, particleKind::fluid, reg.phase, -1, reg.U, rho, p);
                     ++countPhase[reg.phase];
                     massPhase[reg.phase] += rho*cellVolume;
@@ -171,6 +202,25 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
     for (std::size_t w = 0; w < walls.size(); ++w)
         os << "    wall  " << std::left << std::setw(12) << walls[w].patch->name << std::right
            << std::setw(10) << countWall[int(w)] << " particles\n";
+    for (std::size_t o = 0; o < model.openBoundaries.size(); ++o)
+    {
+        const auto& ob = model.openBoundaries[o];
+        os << "    " << (ob.isInlet() ? "inlet " : "outlet") << " " << std::left << std::setw(11) << ob.name
+           << std::right << std::setw(10) << countOpen[int(o)] << " buffer particles (" << ob.layers
+           << " layers), footprint " << ob.fp.shapeName() << " area " << ob.fp.area();
+        if (ob.isInlet())
+        {
+            const scalar rho0 = model.phases[ob.phase].eos.rho0;
+            os << ", phase " << model.phases[ob.phase].name << ", prescribed mass flow " << rho0*ob.profile->mean()*ob.fp.area()
+               << (dim == 2 ? " per unit depth" : "") << " (x ramp)";
+        }
+        os << "\n";
+        if (countOpen[int(o)] == 0)
+            fatalError("open boundary " + ob.name + " received no buffer particles: its footprint and buffer ("
+                       + std::to_string(ob.depth) + " deep, " + (ob.isInlet() ? "upstream" : "downstream")
+                       + " of the centre along the normal) contain no lattice point inside the domain; check centre, "
+                       "normal and extents in system/sphSetParticlesDict", "sphSetParticles");
+    }
     os << "    total " << std::setw(22) << P.size() << " particles\n";
     for (std::size_t ph = 0; ph < model.phases.size(); ++ph)
         if (countPhase[int(ph)] == 0)

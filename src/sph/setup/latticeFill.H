@@ -8,6 +8,9 @@ Description
          (default: enough layers to cover the kernel support);
       2. to the first fluid region (in dictionary order) that contains them and
          is not inside any wall;
+      3. inside an open boundary's buffer (inlet: its phase; outlet: the fluid
+         region's, as outlet buffer particles); points past an outlet's
+         buffer across its footprint stay empty;
     other points stay empty. A fluid particle gets its phase, velocity U and a
     density from the region's pressure (uniform: pBack; hydrostatic: rho0 |g|
     depth below surfaceLevel, measured against gravity), and mass rho dx^N, so

@@ -249,6 +249,7 @@ sphModel sphModel::read(const fs::path& caseDir)
     model.clearyK = 2.0*(model.dim + 2);
     if (model.clearyCoefficient == "lattice")
         model.clearyK = -2/latticeShearMoment(model.kernel, model.dim, model.hByDx, 0.1);
+    model.openBoundaries = readOpenBoundaries(setup, model, caseDir);
     return model;
 }
 
@@ -262,6 +263,21 @@ int sphModel::wallIndex(const word& name) const
 {
     for (std::size_t i = 0; i < walls.size(); ++i) if (walls[i].name == name) return int(i);
     return -1;
+}
+
+int sphModel::patchIndex(const word& name) const
+{
+    const auto names = patchNames();
+    for (std::size_t i = 0; i < names.size(); ++i) if (names[i] == name) return int(i);
+    return -1;
+}
+
+std::vector<word> sphModel::patchNames() const
+{
+    std::vector<word> names;
+    for (const auto& w : walls) names.push_back(w.name);
+    for (const auto& o : openBoundaries) names.push_back(o.name);
+    return names;
 }
 
 void sphModel::report(std::ostream& os) const
@@ -326,6 +342,26 @@ void sphModel::report(std::ostream& os) const
     for (const auto& w : walls)
         os << "        " << std::left << std::setw(12) << w.name << std::right << " "
            << (w.type == wallBoundary::noSlip ? "noSlip" : "freeSlip") << "\n";
+    if (!openBoundaries.empty())
+    {
+        os << "    open boundaries   " << openBoundaries.size() << "\n";
+        for (const auto& o : openBoundaries)
+        {
+            os << "        " << std::left << std::setw(12) << o.name << std::right << " "
+               << (o.isInlet() ? "inlet" : "outlet") << "  " << o.fp.shapeName() << " area " << o.fp.area()
+               << "  normal (" << o.fp.normal.x << " " << o.fp.normal.y << " " << o.fp.normal.z << ")  "
+               << o.layers << " layers";
+            if (o.isInlet())
+                os << "  phase " << phases[o.phase].name << "  mean U " << o.profile->mean() << "  pressure "
+                   << (o.pressurePrescribed ? "prescribed" : "extrapolated (first order, mirror point)");
+            else
+                os << "  pressure prescribed, "
+                   << (o.treatment == openBoundaryPatch::outletTreatment::characteristic
+                       ? "characteristic non-reflecting (relaxTime " + std::to_string(o.relaxTime) + ")"
+                       : std::string("no non-reflecting treatment"));
+            os << "\n";
+        }
+    }
     os << "\n";
 }
 

@@ -119,6 +119,7 @@ Description
 \*---------------------------------------------------------------------------*/
 #pragma once
 
+#include "openBoundary.H"
 #include "cellList.H"
 #include "dictionary.H"
 #include "geometry.H"
@@ -217,12 +218,18 @@ struct sphModel
     // geometry
     domainBox domain;
     std::vector<wallPatch> walls;
+    //- inlets and outlets; their particles' patch index is walls.size() + k
+    std::vector<openBoundaryPatch> openBoundaries;
 
     //- Read all model dictionaries of a case
     static sphModel read(const std::filesystem::path& caseDir);
 
     int phaseIndex(const word& name) const;   // -1 if absent
     int wallIndex(const word& name) const;
+    //- index in the shared patch space (walls, then open boundaries); -1 if absent
+    int patchIndex(const word& name) const;
+    //- names in the patch space
+    std::vector<word> patchNames() const;
 
     //- The settings in force, for the log
     void report(std::ostream& os) const;

@@ -46,6 +46,9 @@ bool invertSymmetric(const scalar (&M)[3][3], scalar (&Mi)[3][3])
 
 constexpr std::int32_t fluidKind = std::int32_t(particleKind::fluid);
 constexpr std::int32_t wallKind = std::int32_t(particleKind::wall);
+constexpr std::int32_t inletKind = std::int32_t(particleKind::inletBuffer);
+constexpr std::int32_t outletKind = std::int32_t(particleKind::outletBuffer);
+inline bool isBuffer(std::int32_t k) { return k == inletKind || k == outletKind; }
 }
 
 sphSolver::sphSolver(const sphModel& model, particleFields& P)
@@ -57,6 +60,66 @@ sphSolver::sphSolver(const sphModel& model, particleFields& P)
         cOf_.push_back(ph.eos.c);
     }
     P_.nOwned = P_.size();
+    const std::size_t nOb = model.openBoundaries.size(), nPh = model.phases.size();
+    hasBuffers_ = nOb > 0;
+    counters_.in.assign(nOb, std::vector<scalar>(nPh, 0));
+    counters_.toOutlet = counters_.out = counters_.in;
+    counters_.lost.assign(nPh, 0);
+    for (std::size_t i = 0; i < P_.size(); ++i) nextId_ = std::max<label>(nextId_, P_.id[i] + 1);
+    setBoundaryState({});
+}
+
+std::vector<double> sphSolver::boundaryState() const
+{
+    const openBoundaryState L{model_.openBoundaries.size(), model_.phases.size()};
+    if (L.nB == 0) return {};
+    std::vector<double> s(L.size(), 0);
+    for (std::size_t b = 0; b < L.nB; ++b)
+    {
+        s[L.uRef(b)] = uRef_[b];
+        for (std::size_t p = 0; p < L.nP; ++p)
+        {
+            s[L.in(b, p)] = counters_.in[b][p];
+            s[L.toOutlet(b, p)] = counters_.toOutlet[b][p];
+            s[L.out(b, p)] = counters_.out[b][p];
+        }
+    }
+    for (std::size_t p = 0; p < L.nP; ++p) s[L.lost(p)] = counters_.lost[p];
+    return s;
+}
+
+void sphSolver::setBoundaryState(const std::vector<double>& state)
+{
+    const auto& obs = model_.openBoundaries;
+    const openBoundaryState L{obs.size(), model_.phases.size()};
+    if (L.nB > 0 && state.size() == L.size())
+    {
+        uRef_.assign(L.nB, 0);
+        for (std::size_t b = 0; b < L.nB; ++b)
+        {
+            uRef_[b] = state[L.uRef(b)];
+            for (std::size_t p = 0; p < L.nP; ++p)
+            {
+                counters_.in[b][p] = state[L.in(b, p)];
+                counters_.toOutlet[b][p] = state[L.toOutlet(b, p)];
+                counters_.out[b][p] = state[L.out(b, p)];
+            }
+        }
+        for (std::size_t p = 0; p < L.nP; ++p) counters_.lost[p] = state[L.lost(p)];
+        return;
+    }
+    // no state: the mean normal velocity of each outlet's buffer particles
+    uRef_.assign(obs.size(), 0);
+    std::vector<scalar> count(obs.size(), 0);
+    const int nW = int(model_.walls.size());
+    for (std::size_t i = 0; i < P_.nOwned; ++i)
+    {
+        if (P_.kind[i] != outletKind) continue;
+        const int o = P_.patch[i] - nW;
+        uRef_[o] += dot(Vec3(P_.ux[i], P_.uy[i], P_.uz[i]), obs[o].fp.normal);
+        count[o] += 1;
+    }
+    for (std::size_t o = 0; o < obs.size(); ++o) if (count[o] > 0) uRef_[o] /= count[o];
 }
 
 std::size_t sphSolver::bytesPerParticle() const
@@ -78,7 +141,7 @@ scalar sphSolver::stableDeltaT(std::string& limiter) const
     #pragma omp parallel for reduction(max : maxUc, maxA) schedule(static)
     for (std::size_t i = 0; i < n; ++i)
     {
-        if (P_.kind[i] != fluidKind) continue;
+        if (P_.kind[i] == wallKind) continue;
         const scalar u = std::sqrt(P_.ux[i]*P_.ux[i] + P_.uy[i]*P_.uy[i] + P_.uz[i]*P_.uz[i]);
         maxUc = std::max(maxUc, u + cOf_[P_.phase[i]]);
         maxA = std::max(maxA, std::sqrt(P_.ax[i]*P_.ax[i] + P_.ay[i]*P_.ay[i] + P_.az[i]*P_.az[i]));
@@ -120,11 +183,73 @@ scalar sphSolver::stableDeltaT(std::string& limiter) const
 void sphSolver::predict(scalar dt)
 {
     predictorCorrector::predict(P_, dt, model_.density == densityMode::continuity);
+    if (hasBuffers_) predictBuffers(dt);
 }
 
 void sphSolver::correct(scalar dt)
 {
     predictorCorrector::correct(P_, dt, model_.density == densityMode::continuity);
+    if (hasBuffers_) correctBuffers(dt);
+}
+
+void sphSolver::predictBuffers(scalar dt)
+{
+    // inlet buffers move with the mean profile (not the fluctuations: the lattice
+    // stays intact), outlet buffers with their extrapolated velocity
+    const auto& obs = model_.openBoundaries;
+    const int nW = int(model_.walls.size());
+    const scalar hdt = 0.5*dt;
+    #pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < P_.nOwned; ++i)
+    {
+        const std::int32_t k = P_.kind[i];
+        if (k == inletKind)
+        {
+            const auto& ob = obs[P_.patch[i] - nW];
+            const Vec3 r(P_.x[i], P_.y[i], P_.z[i]);
+            const Vec3 d = (hdt*ob.ramp.value(time_)*ob.profile->meanNormal(r))*ob.fp.normal;
+            P_.xp[i] = r.x + d.x; P_.yp[i] = r.y + d.y; P_.zp[i] = r.z + d.z;
+            P_.rhop[i] = P_.rho[i];
+        }
+        else if (k == outletKind)
+        {
+            P_.xp[i] = P_.x[i] + hdt*P_.ux[i];
+            P_.yp[i] = P_.y[i] + hdt*P_.uy[i];
+            P_.zp[i] = P_.z[i] + hdt*P_.uz[i];
+            P_.rhop[i] = P_.rho[i];
+        }
+    }
+}
+
+void sphSolver::correctBuffers(scalar dt)
+{
+    const auto& obs = model_.openBoundaries;
+    const int nW = int(model_.walls.size());
+    const scalar tMid = time_ + 0.5*dt, tEnd = time_ + dt;
+    #pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < P_.nOwned; ++i)
+    {
+        const std::int32_t k = P_.kind[i];
+        if (!isBuffer(k)) continue;
+        if (k == inletKind)
+        {
+            const auto& ob = obs[P_.patch[i] - nW];
+            Vec3 r(P_.x[i], P_.y[i], P_.z[i]);
+            r += (dt*ob.ramp.value(tMid)*ob.profile->meanNormal(r))*ob.fp.normal;
+            P_.x[i] = r.x; P_.y[i] = r.y; P_.z[i] = r.z;
+            const Vec3 u = ob.profile->velocity(r, tEnd, ob.ramp.value(tEnd));
+            P_.ux[i] = u.x; P_.uy[i] = u.y; P_.uz[i] = u.z;
+        }
+        else
+        {
+            P_.x[i] += dt*P_.uxp[i]; P_.y[i] += dt*P_.uyp[i]; P_.z[i] += dt*P_.uzp[i];
+            P_.ux[i] = P_.uxp[i]; P_.uy[i] = P_.uyp[i]; P_.uz[i] = P_.uzp[i];
+        }
+        if (model_.dim == 2) { P_.z[i] = 0; P_.uz[i] = 0; }
+        P_.rho[i] = P_.rhop[i];
+        P_.ax[i] = P_.ay[i] = P_.az[i] = 0;
+        P_.drho[i] = 0;
+    }
 }
 
 void sphSolver::initialise()
@@ -137,9 +262,18 @@ void sphSolver::initialise()
         P_.uxp[i] = P_.ux[i]; P_.uyp[i] = P_.uy[i]; P_.uzp[i] = P_.uz[i];
         P_.rhop[i] = P_.rho[i];
     }
+    stageTime_ = time_;
     evaluate();
-    if (model_.density == densityMode::summation)
-        for (std::size_t i = 0; i < P_.nOwned; ++i) if (P_.kind[i] == fluidKind) P_.rho[i] = P_.rhop[i];
+    for (std::size_t i = 0; i < P_.nOwned; ++i)
+    {
+        if (model_.density == densityMode::summation && P_.kind[i] == fluidKind) P_.rho[i] = P_.rhop[i];
+        if (isBuffer(P_.kind[i]))
+        {
+            P_.rho[i] = P_.rhop[i];
+            P_.ux[i] = P_.uxp[i]; P_.uy[i] = P_.uyp[i]; P_.uz[i] = P_.uzp[i];
+            P_.ax[i] = P_.ay[i] = P_.az[i] = 0;
+        }
+    }
     P_.truncateToOwned();
     computeStatistics();
 }
@@ -147,9 +281,24 @@ void sphSolver::initialise()
 void sphSolver::step(scalar dt)
 {
     predict(dt);
+    stageTime_ = time_ + 0.5*dt;
     evaluate();
     P_.truncateToOwned();
     correct(dt);
+    // the characteristic outlets' reference velocity relaxes toward the buffer's
+    // mean extrapolated u_n (a serial sum in index order: independent of threads)
+    if (hasBuffers_)
+    {
+        const auto& obs = model_.openBoundaries;
+        const int nW = int(model_.walls.size());
+        std::vector<scalar> sum(obs.size(), 0), cnt(obs.size(), 0);
+        for (std::size_t i = 0; i < P_.nOwned; ++i)
+            if (P_.kind[i] == outletKind) { sum[P_.patch[i] - nW] += mirrorUn_[i]; cnt[P_.patch[i] - nW] += 1; }
+        for (std::size_t o = 0; o < obs.size(); ++o)
+            if (!obs[o].isInlet() && cnt[o] > 0)
+                uRef_[o] += std::min(scalar(1), dt/obs[o].relaxTime)*(sum[o]/cnt[o] - uRef_[o]);
+    }
+    time_ += dt;
     afterStep();
     computeStatistics();
 }
@@ -169,6 +318,11 @@ void sphSolver::evaluateT(const boundKernel<K, D>& kern)
     buildListsAndDensity(kern);
     stats_.nPairs = cells_.nPairs();
     cells_.updateGhosts(P_.rhop, P_.V, P_.p, P_.uxp, P_.uyp, P_.uzp);
+    if (hasBuffers_)
+    {
+        bufferPass(kern);
+        cells_.updateGhosts(P_.rhop, P_.V, P_.p, P_.uxp, P_.uyp, P_.uzp);
+    }
     if (model_.surfaceTension.on || model_.interfaceBlending)
     {
         interfacePass(kern);
@@ -197,10 +351,12 @@ void sphSolver::interfacePass(const boundKernel<K, D>& kern)
     const scalar threshold = model_.surfaceTension.threshold/model_.h;
     const auto& sig = model_.surfaceTension.sigma;
     const bool st = model_.surfaceTension.on;
+    // fluid and buffer particles (the buffers' normals complete the fluid's
+    // curvature at an open boundary); 'fluid neighbours' include the buffers
     #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a)
     {
-        if (P.kind[a] != fluidKind) continue;
+        if (P.kind[a] == wallKind) continue;
         const std::uint32_t* nb = cells_.begin(a);
         const scalar* Fv = cells_.values(a);
         const std::size_t mF = cells_.nFluidNeighbours(a);
@@ -250,7 +406,7 @@ void sphSolver::interfacePass(const boundKernel<K, D>& kern)
         #pragma omp parallel for schedule(dynamic, 256)
         for (std::size_t a = 0; a < n; ++a)
         {
-            if (P.kind[a] != fluidKind || (nx_[a] == 0 && ny_[a] == 0 && nz_[a] == 0)) continue;
+            if (P.kind[a] == wallKind || (nx_[a] == 0 && ny_[a] == 0 && nz_[a] == 0)) continue;
             const std::uint32_t* nb = cells_.begin(a);
             const std::size_t mF = cells_.nFluidNeighbours(a);
             scalar wx = W0*sx[a], wy = W0*sy[a], wz = W0*sz[a];
@@ -288,7 +444,7 @@ void sphSolver::curvaturePass(const boundKernel<K, D>&)
     #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a)
     {
-        if (P.kind[a] != fluidKind || (nx_[a] == 0 && ny_[a] == 0 && nz_[a] == 0)) continue;
+        if (P.kind[a] == wallKind || (nx_[a] == 0 && ny_[a] == 0 && nz_[a] == 0)) continue;
         const std::uint32_t* nb = cells_.begin(a);
         const scalar* Fv = cells_.values(a);
         const std::size_t mF = cells_.nFluidNeighbours(a);
@@ -356,6 +512,7 @@ void sphSolver::buildListsAndDensity(const boundKernel<K, D>& kern)
         },
         [&](std::size_t a, scalar sumW)
         {
+            if (isBuffer(P.kind[a])) { P.V[a] = P.m[a]/P.rhop[a]; return; }   // bufferPass sets p and rho
             if (P.kind[a] != fluidKind) return;
             if (summation)
             {
@@ -366,6 +523,74 @@ void sphSolver::buildListsAndDensity(const boundKernel<K, D>& kern)
             const phaseModel& ph = phases[P.phase[a]];
             P.p[a] = std::max(ph.eos.p(P.rhop[a]), ph.pMin);
         });
+}
+
+template<class K, int D>
+void sphSolver::bufferPass(const boundKernel<K, D>& kern)
+{
+    // Each buffer particle b takes what it does not prescribe from the fluid at its
+    // mirror point x_m = x_b - 2 s n, extrapolated to x_b to first order
+    // (openBoundary::mirrorSums). Inlet: velocity prescribed, pressure extrapolated
+    // (or prescribed). Outlet: velocity extrapolated, pressure prescribed (with the
+    // characteristic correction by default).
+    particleFields& P = P_;
+    const auto& obs = model_.openBoundaries;
+    const int nW = int(model_.walls.size());
+    const std::size_t n = P.nOwned;
+    const scalar t = stageTime_;
+    mirrorUn_.assign(n, 0);
+    #pragma omp parallel for schedule(dynamic, 64)
+    for (std::size_t b = 0; b < n; ++b)
+    {
+        const std::int32_t kb = P.kind[b];
+        if (!isBuffer(kb)) continue;
+        const openBoundaryPatch& ob = obs[P.patch[b] - nW];
+        const phaseModel& ph = model_.phases[P.phase[b]];
+        const Vec3 nrm = ob.fp.normal;
+        const Vec3 xb(P.xp[b], P.yp[b], P.zp[b]);
+        const Vec3 xm = xb - (2*ob.fp.s(xb))*nrm;
+        openBoundary::mirrorSums<D> ms;
+        const int nf = kb == inletKind ? 1 : 4;
+        cells_.forEachNear(xm.x, xm.y, xm.z, [&](std::uint32_t a, scalar r2)
+        {
+            if (P.kind[a] != fluidKind) return;
+            scalar W, F;
+            kern.WF(std::sqrt(r2), W, F);
+            const scalar r[3] = {P.xp[a] - xm.x, P.yp[a] - xm.y, D == 3 ? P.zp[a] - xm.z : scalar(0)};
+            const scalar f[4] = {P.p[a], P.uxp[a], P.uyp[a], P.uzp[a]};
+            ms.add(P.V[a], W, F, r, f, nf);
+        }, P);
+        const scalar d[3] = {xb.x - xm.x, xb.y - xm.y, xb.z - xm.z};
+        scalar out[4] = {0, 0, 0, 0};
+        const bool any = ms.extrapolate(d, out, nf);
+        scalar p;
+        if (kb == inletKind)
+        {
+            const Vec3 u = ob.profile->velocity(xb, t, ob.ramp.value(t));
+            P.uxp[b] = u.x; P.uyp[b] = u.y; P.uzp[b] = D == 3 ? u.z : scalar(0);
+            p = ob.pressurePrescribed ? ob.pressure.value(t) : (any ? out[0] : ph.eos.p(P.rho[b]));
+        }
+        else
+        {
+            const scalar pOut = ob.pressure.value(t);
+            Vec3 u = any ? Vec3(out[1], out[2], out[3]) : Vec3(P.ux[b], P.uy[b], P.uz[b]);
+            const scalar un = dot(u, nrm);
+            mirrorUn_[b] = un;
+            p = pOut;
+            if (ob.treatment == openBoundaryPatch::outletTreatment::characteristic && any)
+            {
+                scalar unB;
+                openBoundary::characteristicOutlet(out[0], un, pOut, uRef_[P.patch[b] - nW], ph.eos.rho0, ph.eos.c,
+                                                   p, unB);
+                u += (unB - un)*nrm;
+            }
+            P.uxp[b] = u.x; P.uyp[b] = u.y; P.uzp[b] = D == 3 ? u.z : scalar(0);
+        }
+        p = std::max(p, ph.pMin);
+        P.p[b] = p;
+        P.rhop[b] = ph.eos.rho(p);
+        P.V[b] = P.m[b]/P.rhop[b];
+    }
 }
 
 template<class K, int D>
@@ -408,7 +633,7 @@ void sphSolver::forcePass(const boundKernel<K, D>&)
     #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nAll; ++i)
     {
-        const bool fluid = P.kind[i] == fluidKind;
+        const bool fluid = P.kind[i] != wallKind;   // buffers: their phase's nu
         pack_[i] = {P.xp[i], P.yp[i], P.zp[i], P.uxp[i], P.uyp[i], P.uzp[i], P.p[i], P.V[i], P.rhop[i],
                     fluid ? nuOf_[P.phase[i]] : (P.patch[i] >= 0 ? wallNoSlip[P.patch[i]] : 1),
                     blending ? dist_[i] : scalar(0), scalar(P.phase[i])};
@@ -515,7 +740,8 @@ void sphSolver::afterStep()
     label nRemove = 0, nInside = 0, nThrough = 0;
     for (std::size_t i = 0; i < n; ++i)
     {
-        if (P_.kind[i] != fluidKind) continue;
+        // fluid and outlet buffers move freely; inlet buffers are prescribed
+        if (P_.kind[i] != fluidKind && P_.kind[i] != outletKind) continue;
         scalar* pos[3] = {&P_.x[i], &P_.y[i], &P_.z[i]};
         for (int d = 0; d < dim; ++d)
         {
@@ -532,8 +758,9 @@ void sphSolver::afterStep()
             }
         }
         if (!std::isfinite(P_.x[i] + P_.y[i] + P_.z[i])) remove[i] = 1;
+        if (remove[i]) counters_.lost[P_.phase[i]] += P_.m[i];
         nRemove += remove[i];
-        if (!remove[i] && i < nearWall_.size() && nearWall_[i])
+        if (!remove[i] && P_.kind[i] == fluidKind && i < nearWall_.size() && nearWall_[i])
         {
             const Vec3 r(P_.x[i], P_.y[i], P_.z[i]);
             scalar depth = 0;   // how far inside the deepest wall it is
@@ -546,28 +773,111 @@ void sphSolver::afterStep()
     stats_.nThroughWallLayer = nThrough;
     stats_.nWallCrossingsTotal += nInside;
     stats_.nThroughWallLayerTotal += nThrough;
-    if (nRemove)
+    stats_.nEscapedTotal += nRemove;
+    if (hasBuffers_) openBoundaryEvents(remove);   // may append particles and mark deletions
+    std::size_t nDel = 0;
+    for (std::uint8_t r : remove) nDel += r;
+    if (nDel)
     {
         std::vector<std::uint32_t> keep;
-        keep.reserve(n - nRemove);
-        for (std::size_t i = 0; i < n; ++i) if (!remove[i]) keep.push_back(std::uint32_t(i));
+        keep.reserve(P_.nOwned - nDel);
+        for (std::size_t i = 0; i < P_.nOwned; ++i) if (i >= remove.size() || !remove[i]) keep.push_back(std::uint32_t(i));
         P_.permute(keep);
         P_.resize(keep.size());
         P_.nOwned = keep.size();
-        stats_.nEscapedTotal += nRemove;
     }
+}
+
+void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
+{
+    // After the corrector, at the new positions:
+    //   inlet buffer with s >= 0           -> fluid; a new buffer particle (new id)
+    //                                         one buffer depth upstream
+    //   fluid in an outlet's buffer        -> outlet buffer
+    //   outlet buffer with s >= depth      -> deleted (outflow)
+    //   outlet buffer back upstream (s < 0) or out of the footprint -> fluid
+    // Serial, in index order, with the new particles created in (patch, id) order:
+    // the same in every run and with any number of threads.
+    const auto& obs = model_.openBoundaries;
+    const int nW = int(model_.walls.size());
+    const std::size_t n = P_.nOwned;
+    const scalar tol = 1e-9*model_.dx;
+    std::vector<std::uint32_t> crossed;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        if (remove[i]) continue;
+        const std::int32_t k = P_.kind[i];
+        const Vec3 r(P_.x[i], P_.y[i], P_.z[i]);
+        if (k == inletKind)
+        {
+            if (obs[P_.patch[i] - nW].fp.s(r) >= 0) crossed.push_back(std::uint32_t(i));
+        }
+        else if (k == fluidKind)
+        {
+            for (std::size_t o = 0; o < obs.size(); ++o)
+            {
+                const auto& ob = obs[o];
+                if (ob.isInlet()) continue;
+                const scalar s = ob.fp.s(r);
+                if (s >= 0 && s < ob.depth && ob.fp.inside(r, tol))
+                {
+                    P_.kind[i] = outletKind;
+                    P_.patch[i] = nW + int(o);
+                    counters_.toOutlet[o][P_.phase[i]] += P_.m[i];
+                    break;
+                }
+            }
+        }
+        else if (k == outletKind)
+        {
+            const int o = P_.patch[i] - nW;
+            const auto& ob = obs[o];
+            const scalar s = ob.fp.s(r);
+            if (s >= ob.depth)
+            {
+                remove[i] = 1;
+                counters_.out[o][P_.phase[i]] += P_.m[i];
+            }
+            else if (s < 0 || !ob.fp.inside(r, tol))
+            {
+                P_.kind[i] = fluidKind;
+                counters_.toOutlet[o][P_.phase[i]] -= P_.m[i];
+            }
+        }
+    }
+    std::sort(crossed.begin(), crossed.end(), [&](std::uint32_t a, std::uint32_t b)
+    { return P_.patch[a] != P_.patch[b] ? P_.patch[a] < P_.patch[b] : P_.id[a] < P_.id[b]; });
+    for (std::uint32_t i : crossed)
+    {
+        const int o = P_.patch[i] - nW;
+        const auto& ob = obs[o];
+        counters_.in[o][P_.phase[i]] += P_.m[i];
+        const std::size_t j = P_.appendCopy(i);
+        P_.kind[i] = fluidKind;            // keeps id, phase, velocity, density; patch tags its origin
+        P_.id[j] = nextId_++;
+        Vec3 r(P_.x[j], P_.y[j], P_.z[j]);
+        do r -= ob.depth*ob.fp.normal; while (ob.fp.s(r) >= 0);
+        P_.x[j] = r.x; P_.y[j] = r.y; P_.z[j] = r.z;
+        const Vec3 u = ob.profile->velocity(r, time_, ob.ramp.value(time_));
+        P_.ux[j] = u.x; P_.uy[j] = u.y; P_.uz[j] = model_.dim == 3 ? u.z : scalar(0);
+        P_.ax[j] = P_.ay[j] = P_.az[j] = 0;
+        P_.drho[j] = 0;
+    }
+    P_.nOwned = P_.size();
 }
 
 void sphSolver::computeStatistics()
 {
     const std::size_t n = P_.nOwned;
-    label nF = 0, nW = 0, nBad = 0;
+    label nF = 0, nW = 0, nBad = 0, nIn = 0, nOut = 0;
     scalar maxU2 = 0, maxA2 = 0, ke = 0, minR = 1e300, maxR = -1e300, maxMa = 0;
-    #pragma omp parallel for reduction(+ : nF, nW, ke, nBad) reduction(max : maxU2, maxA2, maxR, maxMa) \
+    #pragma omp parallel for reduction(+ : nF, nW, ke, nBad, nIn, nOut) reduction(max : maxU2, maxA2, maxR, maxMa) \
         reduction(min : minR)
     for (std::size_t i = 0; i < n; ++i)
     {
         if (P_.kind[i] == wallKind) { ++nW; continue; }
+        if (P_.kind[i] == inletKind) { ++nIn; continue; }
+        if (P_.kind[i] == outletKind) { ++nOut; continue; }
         if (P_.kind[i] != fluidKind) continue;
         ++nF;
         const scalar u2 = P_.ux[i]*P_.ux[i] + P_.uy[i]*P_.uy[i] + P_.uz[i]*P_.uz[i];
@@ -582,6 +892,7 @@ void sphSolver::computeStatistics()
         maxR = std::max(maxR, rr);
     }
     stats_.nFluid = nF; stats_.nWall = nW; stats_.nNonFinite = nBad;
+    stats_.nInletBuffer = nIn; stats_.nOutletBuffer = nOut;
     const std::size_t nPh = model_.phases.size();
     stats_.nStranded.assign(nPh, 0);
     stats_.nOfPhase.assign(nPh, 0);
@@ -649,16 +960,24 @@ void sphSolver::updateOutputFields()
     for (std::size_t i = 0; i < n; ++i)
     {
         P_.xp[i] = P_.x[i]; P_.yp[i] = P_.y[i]; P_.zp[i] = P_.z[i];
-        if (P_.kind[i] != fluidKind) continue;
+        if (P_.kind[i] == wallKind) continue;
         P_.rhop[i] = P_.rho[i];
         P_.uxp[i] = P_.ux[i]; P_.uyp[i] = P_.uy[i]; P_.uzp[i] = P_.uz[i];
     }
+    // buffers: their pressure at the current state, for output; velocities and
+    // density (state) stay as they are
+    stageTime_ = time_;
     dispatch([&](auto kern)
     {
         cells_.sortOwned(P_);
         cells_.makePeriodicGhosts(P_);
         buildListsAndDensity(kern);
         cells_.updateGhosts(P_.rhop, P_.V, P_.p, P_.uxp, P_.uyp, P_.uzp);
+        if (hasBuffers_)
+        {
+            bufferPass(kern);
+            cells_.updateGhosts(P_.rhop, P_.V, P_.p, P_.uxp, P_.uyp, P_.uzp);
+        }
         wallPass(kern);
     });
     if (model_.density == densityMode::summation)

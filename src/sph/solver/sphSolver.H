@@ -40,6 +40,7 @@ namespace sph
 struct stepStatistics
 {
     label nFluid = 0, nWall = 0, nGhost = 0;
+    label nInletBuffer = 0, nOutletBuffer = 0;
     std::size_t nPairs = 0;
     label nInsideWalls = 0;         // fluid particles behind a wall surface after this step
     label nThroughWallLayer = 0;    // ... and past the first wall-particle layer (dx/2 deep)
@@ -56,6 +57,16 @@ struct stepStatistics
     std::vector<label> nStranded, nOfPhase;
 };
 
+//- Mass through the open boundaries, cumulative since the solver was created:
+//  [patch k of model.openBoundaries][phase]
+struct openBoundaryCounters
+{
+    std::vector<std::vector<scalar>> in;        // inlet buffer -> fluid (at the marker)
+    std::vector<std::vector<scalar>> toOutlet;  // fluid -> outlet buffer, minus the way back
+    std::vector<std::vector<scalar>> out;       // deleted at the end of an outlet buffer
+    std::vector<scalar> lost;                   // [phase] fluid removed after leaving the domain
+};
+
 class sphSolver
 {
 public:
@@ -68,8 +79,24 @@ public:
     //- Stable time step from the current state; limiter names the criterion
     scalar stableDeltaT(std::string& limiter) const;
 
-    //- Advance the state by dt
+    //- Advance the state by dt (from time(), which then advances by dt)
     void step(scalar dt);
+
+    //- Physical time of the state (prescribed inlet profiles, ramps, outlet pressure)
+    void setTime(scalar t) { time_ = t; }
+    scalar time() const { return time_; }
+
+    //- The next unique particle id (new inlet buffer particles); restart state
+    void setNextId(label id) { nextId_ = id; }
+    label nextId() const { return nextId_; }
+
+    //- Open-boundary state a restart needs (the characteristic outlets' relaxed
+    //  reference velocity, one per patch); empty: initialised from the particles
+    //  and the cumulative mass counters, laid out as openBoundaryState
+    std::vector<double> boundaryState() const;
+    void setBoundaryState(const std::vector<double>& s);
+
+    const openBoundaryCounters& boundaryCounters() const { return counters_; }
 
     //- Density and pressure at the current (not predicted) positions, for output
     void updateOutputFields();
@@ -133,6 +160,18 @@ private:
     template<class K, int D> void wallPass(const boundKernel<K, D>& kern);
     template<class K, int D> void forcePass(const boundKernel<K, D>& kern);
     void afterStep();
+    //- Open boundaries: buffers' pressure, density and velocity at the predicted
+    //  state (after the density pass), their kinematics, and the crossings
+    template<class K, int D> void bufferPass(const boundKernel<K, D>& kern);
+    void predictBuffers(scalar dt);
+    void correctBuffers(scalar dt);
+    void openBoundaryEvents(std::vector<std::uint8_t>& remove);
+    bool hasBuffers_ = false;
+    scalar time_ = 0, stageTime_ = 0;
+    label nextId_ = 0;
+    std::vector<double> uRef_;          // per open boundary (inlets: unused)
+    std::vector<scalar> mirrorUn_;      // per particle: extrapolated u_n of outlet buffers
+    openBoundaryCounters counters_;
     label fastestParticle() const;                 // id of the particle at stats_.maxMach                              // periodic wrap, escapes, wall check
     void computeStatistics();
 };

@@ -1,0 +1,77 @@
+#include "functionObject.H"
+#include "error.H"
+#include "openBoundaryFlux.H"
+#include "runTime.H"
+
+#include <cmath>
+
+namespace sph
+{
+
+namespace fs = std::filesystem;
+
+functionObject::functionObject(const word& name, const dictionary& d)
+    : name_(name)
+{
+    writeControl_ = d.getWord("writeControl", {"timeStep", "writeTime", "runTime"}, "timeStep");
+    writeInterval_ = d.getOrDefault<scalar>("writeInterval", 1);
+    if (!(writeInterval_ > 0))
+        fatalIOError("writeInterval must be positive", d.location("writeInterval"), d.scopedKey("writeInterval"));
+    if (writeControl_ == "timeStep" && std::abs(writeInterval_ - std::round(writeInterval_)) > 1e-12)
+        fatalIOError("writeInterval counts time steps with writeControl timeStep: give a whole number",
+                     d.location("writeInterval"), d.scopedKey("writeInterval"));
+}
+
+void functionObject::afterStep(const runState& s, bool isWriteTime)
+{
+    bool now = false;
+    if (writeControl_ == "timeStep") now = s.timeIndex % label(std::llround(writeInterval_)) == 0;
+    else if (writeControl_ == "writeTime") now = isWriteTime;
+    else if (s.time >= nextWrite_*(1 - 1e-12))
+    {
+        now = true;
+        while (nextWrite_ <= s.time*(1 + 1e-12)) nextWrite_ += writeInterval_;
+    }
+    if (now && s.timeIndex != lastStepWritten_)
+    {
+        write(s);
+        lastStepWritten_ = s.timeIndex;
+    }
+}
+
+std::ofstream& functionObject::openFile(const runState& s, const std::string& file, const std::string& startTimeName)
+{
+    const fs::path dir = s.caseDir / "postProcessing" / name_ / startTimeName;
+    fs::create_directories(dir);
+    file_.close();
+    // a new start time directory per run; rerunning from the same start time replaces its file
+    file_.open(dir / file, std::ios::out | std::ios::trunc);
+    if (!file_) fatalError("cannot open " + (dir / file).string() + " for writing", "functionObject");
+    file_.precision(10);
+    // runTime writes at multiples of the interval from the start time
+    nextWrite_ = s.time + (writeControl_ == "runTime" ? writeInterval_ : 0);
+    return file_;
+}
+
+std::vector<word> functionObject::types() { return {"openBoundaryFlux"}; }
+
+std::unique_ptr<functionObject> functionObject::New(const word& name, const dictionary& d)
+{
+    const word type = d.getWord("type", types());
+    if (type == "openBoundaryFlux") return std::make_unique<openBoundaryFlux>(name, d);
+    fatalIOError("Unknown function object type " + type, d.location("type"), d.scopedKey("type"), types());
+}
+
+functionObjectList::functionObjectList(const dictionary& controlDict)
+{
+    const dictionary* fo = controlDict.findDict("functions");
+    if (!fo) return;
+    for (const word& name : fo->toc())
+    {
+        const dictionary& d = fo->subDict(name);
+        if (d.found("enabled") && !readSwitch(valueString(d.lookupEntry("enabled")))) continue;
+        objects_.push_back(functionObject::New(name, d));
+    }
+}
+
+} // namespace sph
