@@ -148,6 +148,11 @@ int main(int argc, char** argv)
         solver.setTime(meta.time);
         if (meta.nextId >= 0) solver.setNextId(meta.nextId);
         solver.setBoundaryState(meta.boundaryState);
+        for (std::size_t o = 0; o < model.openBoundaries.size(); ++o)
+            if (model.openBoundaries[o].isInlet())
+                std::cout << "Inlet " << model.openBoundaries[o].name << ": profile scaled by "
+                          << solver.inletScale()[o] << " so that its buffer's lattice columns deliver rho0 Ubar A "
+                          "exactly\n";
         if (!meta.evaluated) solver.initialise();
         std::vector<double> boundaryState = solver.boundaryState();
         auto state = [&]() { return runState{caseDir, model, P, rt.value(), rt.timeIndex(), boundaryState}; };

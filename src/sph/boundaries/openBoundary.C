@@ -90,6 +90,17 @@ std::vector<openBoundaryPatch> readOpenBoundaries(const dictionary& setup, const
             }
         }
 
+        if (!p.isInlet())
+        {
+            const auto& f = p.fp;
+            using sh = patchFootprint::shape;
+            p.binSize = model.dx;
+            p.binExtent1 = f.type == sh::rectangle ? f.halfA : (f.type == sh::disc ? f.radius : f.outerRadius);
+            p.binExtent2 = f.type == sh::rectangle ? f.halfB : p.binExtent1;
+            p.bins1 = std::max(1, int(std::ceil(2*p.binExtent1/model.dx - 1e-9)));
+            p.bins2 = model.dim == 3 ? std::max(1, int(std::ceil(2*p.binExtent2/model.dx - 1e-9))) : 1;
+        }
+
         // open boundaries normal to a periodic direction cannot work
         for (int k = 0; k < model.dim; ++k)
             if (model.domain.periodic[k] && std::abs(p.fp.normal[k]) > 1e-6)
@@ -109,6 +120,9 @@ std::vector<openBoundaryPatch> readOpenBoundaries(const dictionary& setup, const
                              d.location(), d.scope());
         out.push_back(std::move(p));
     }
+    std::size_t offset = 0;
+    for (auto& p : out)
+        if (!p.isInlet()) { p.binOffset = offset; offset += std::size_t(p.nBins()); }
     return out;
 }
 

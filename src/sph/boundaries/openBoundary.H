@@ -30,10 +30,11 @@ Description
                         of the linearised Euler equations about (p_out, U_ref) is
                         taken from the mirror point, the incoming one is zero:
                         p_b = p_out + J2/2, u_n,b = U_ref + J2/(2 rho c).
-                        U_ref is the buffer's mean u_n, relaxed with the time
-                        constant relaxTime (default 10 L/c), so that a pressure
-                        pulse leaves through the outlet while the mean level
-                        follows the flow.
+                        U_ref is the buffer's mean u_n per tile of dx over the
+                        footprint (a sheared profile is its own reference), relaxed
+                        with the time constant relaxTime (default 10 L/c), so that a
+                        pressure pulse leaves through the outlet while the mean
+                        level follows the flow.
     with rho c of each particle's own phase.
 
     First-order extrapolation at the mirror point x_m, over the fluid particles
@@ -76,6 +77,8 @@ Usage (system/sphSetParticlesDict)
 #include "patchFootprint.H"
 #include "primitives.H"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -108,6 +111,20 @@ struct openBoundaryPatch
     // outlet
     outletTreatment treatment = outletTreatment::characteristic;
     scalar relaxTime = 0;
+    //- the reference velocity U_ref of the characteristic condition is kept per
+    //  tile of dx (x dx) over the footprint's bounding box, so that a sheared
+    //  outflow profile (Poiseuille) is its own reference and only the acoustic
+    //  part is treated: tiles bins1 x bins2, their offset in the solver's list
+    int bins1 = 1, bins2 = 1;
+    std::size_t binOffset = 0;
+    scalar binExtent1 = 0, binExtent2 = 0, binSize = 1;
+    int nBins() const { return bins1*bins2; }
+    int binOf(const Vec3& x) const
+    {
+        const int i = std::clamp(int(std::floor((fp.eta(x) + binExtent1)/binSize)), 0, bins1 - 1);
+        const int j = bins2 > 1 ? std::clamp(int(std::floor((fp.zeta(x) + binExtent2)/binSize)), 0, bins2 - 1) : 0;
+        return i + bins1*j;
+    }
 
     bool isInlet() const { return kind == kindType::inlet; }
 };
@@ -118,19 +135,26 @@ std::vector<openBoundaryPatch> readOpenBoundaries(const dictionary& setup, const
                                                   const std::filesystem::path& caseDir);
 
 //- Layout of the open boundaries' restart state (particle file attribute
-//  boundaryState), nB open boundaries and nP phases:
-//      uRef[nB], in[nB][nP], toOutlet[nB][nP], out[nB][nP], lost[nP]
-//  (cumulative masses since time 0; the counters are part of the state so that a
+//  boundaryState), nB open boundaries, nP phases, nR reference-velocity tiles:
+//      in[nB][nP], toOutlet[nB][nP], out[nB][nP], lost[nP], uRef[nR]
+//  (cumulative masses since time 0: the counters are part of the state so that a
 //  restarted run and -postProcess continue them)
 struct openBoundaryState
 {
-    std::size_t nB = 0, nP = 0;
-    std::size_t size() const { return nB + 3*nB*nP + nP; }
-    std::size_t uRef(std::size_t b) const { return b; }
-    std::size_t in(std::size_t b, std::size_t p) const { return nB + b*nP + p; }
-    std::size_t toOutlet(std::size_t b, std::size_t p) const { return nB + nB*nP + b*nP + p; }
-    std::size_t out(std::size_t b, std::size_t p) const { return nB + 2*nB*nP + b*nP + p; }
-    std::size_t lost(std::size_t p) const { return nB + 3*nB*nP + p; }
+    std::size_t nB = 0, nP = 0, nR = 0;
+    std::size_t size() const { return 3*nB*nP + nP + nR; }
+    std::size_t in(std::size_t b, std::size_t p) const { return b*nP + p; }
+    std::size_t toOutlet(std::size_t b, std::size_t p) const { return nB*nP + b*nP + p; }
+    std::size_t out(std::size_t b, std::size_t p) const { return 2*nB*nP + b*nP + p; }
+    std::size_t lost(std::size_t p) const { return 3*nB*nP + p; }
+    std::size_t uRef(std::size_t k) const { return 3*nB*nP + nP + k; }
+
+    static openBoundaryState of(const std::vector<openBoundaryPatch>& obs, std::size_t nPhases)
+    {
+        openBoundaryState L{obs.size(), nPhases, 0};
+        for (const auto& ob : obs) if (!ob.isInlet()) L.nR += std::size_t(ob.nBins());
+        return L;
+    }
 };
 
 namespace openBoundary

@@ -49,8 +49,10 @@ void openBoundaryFlux::start(const runState& s)
     for (const auto& ph : s.model.phases) f << "\tlost_" << ph.name;
     for (const auto& ph : s.model.phases) f << "\tM_" << ph.name << "\tN_" << ph.name << "\tbalance_" << ph.name;
     f << std::endl;
-    lastState_ = s.boundaryState;
-    state0_ = s.boundaryState;
+    // a set-up state (sphSetParticles) carries no counters yet: all zero
+    const openBoundaryState L = openBoundaryState::of(obs, s.model.phases.size());
+    lastState_ = s.boundaryState.size() == L.size() ? s.boundaryState : std::vector<double>(L.size(), 0.0);
+    state0_ = lastState_;
     lastTime_ = s.time;
     M0_ = measure(s).M;
 }
@@ -58,9 +60,9 @@ void openBoundaryFlux::start(const runState& s)
 void openBoundaryFlux::write(const runState& s)
 {
     const auto& obs = s.model.openBoundaries;
-    const openBoundaryState L{obs.size(), s.model.phases.size()};
+    const openBoundaryState L = openBoundaryState::of(obs, s.model.phases.size());
     const scalar dt = s.time - lastTime_;
-    const bool haveState = L.nB > 0 && s.boundaryState.size() == L.size() && lastState_.size() == L.size();
+    const bool haveState = L.nB > 0 && s.boundaryState.size() == L.size();
     auto rate = [&](std::size_t k) { return haveState && dt > 0 ? (s.boundaryState[k] - lastState_[k])/dt : 0.0; };
     auto since0 = [&](std::size_t k) { return haveState && state0_.size() == L.size() ? s.boundaryState[k] - state0_[k] : 0.0; };
     std::ofstream& f = file_;

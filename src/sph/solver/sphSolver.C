@@ -67,59 +67,64 @@ sphSolver::sphSolver(const sphModel& model, particleFields& P)
     counters_.lost.assign(nPh, 0);
     for (std::size_t i = 0; i < P_.size(); ++i) nextId_ = std::max<label>(nextId_, P_.id[i] + 1);
     setBoundaryState({});
+
+    // Each inlet delivers exactly rho0 ramp Ubar A: its buffer's lattice columns
+    // sample the footprint (a disc of radius 3 dx has 32 columns, 3.2 dx^2 more
+    // than pi R^2), so the profile is scaled by Ubar A / sum_columns U dx^(d-1)
+    // (a sum over the buffer particles, `layers` per column: the same at any time)
+    inletScale_.assign(nOb, 1);
+    const int nW = int(model.walls.size());
+    std::vector<scalar> flux(nOb, 0);
+    const scalar cell = std::pow(model.dx, model.dim);
+    for (std::size_t i = 0; i < P_.size(); ++i)
+        if (P_.kind[i] == inletKind)
+        {
+            const auto& ob = model.openBoundaries[P_.patch[i] - nW];
+            flux[P_.patch[i] - nW] += ob.profile->meanNormal(Vec3(P_.x[i], P_.y[i], P_.z[i]))*cell/ob.depth;
+        }
+    for (std::size_t o = 0; o < nOb; ++o)
+    {
+        const auto& ob = model.openBoundaries[o];
+        if (ob.isInlet() && flux[o] > 0) inletScale_[o] = ob.profile->mean()*ob.fp.area()/flux[o];
+    }
+}
+
+scalar sphSolver::inletFactor(const openBoundaryPatch& ob, scalar t) const
+{
+    return ob.ramp.value(t)*inletScale_[std::size_t(&ob - model_.openBoundaries.data())];
 }
 
 std::vector<double> sphSolver::boundaryState() const
 {
-    const openBoundaryState L{model_.openBoundaries.size(), model_.phases.size()};
+    const openBoundaryState L = openBoundaryState::of(model_.openBoundaries, model_.phases.size());
     if (L.nB == 0) return {};
     std::vector<double> s(L.size(), 0);
     for (std::size_t b = 0; b < L.nB; ++b)
-    {
-        s[L.uRef(b)] = uRef_[b];
         for (std::size_t p = 0; p < L.nP; ++p)
         {
             s[L.in(b, p)] = counters_.in[b][p];
             s[L.toOutlet(b, p)] = counters_.toOutlet[b][p];
             s[L.out(b, p)] = counters_.out[b][p];
         }
-    }
     for (std::size_t p = 0; p < L.nP; ++p) s[L.lost(p)] = counters_.lost[p];
+    for (std::size_t k = 0; k < L.nR; ++k) s[L.uRef(k)] = uRef_[k];
     return s;
 }
 
 void sphSolver::setBoundaryState(const std::vector<double>& state)
 {
-    const auto& obs = model_.openBoundaries;
-    const openBoundaryState L{obs.size(), model_.phases.size()};
-    if (L.nB > 0 && state.size() == L.size())
-    {
-        uRef_.assign(L.nB, 0);
-        for (std::size_t b = 0; b < L.nB; ++b)
+    const openBoundaryState L = openBoundaryState::of(model_.openBoundaries, model_.phases.size());
+    uRef_.assign(L.nR, std::numeric_limits<double>::quiet_NaN());   // NaN: not yet seen
+    if (L.nB == 0 || state.size() != L.size()) return;
+    for (std::size_t b = 0; b < L.nB; ++b)
+        for (std::size_t p = 0; p < L.nP; ++p)
         {
-            uRef_[b] = state[L.uRef(b)];
-            for (std::size_t p = 0; p < L.nP; ++p)
-            {
-                counters_.in[b][p] = state[L.in(b, p)];
-                counters_.toOutlet[b][p] = state[L.toOutlet(b, p)];
-                counters_.out[b][p] = state[L.out(b, p)];
-            }
+            counters_.in[b][p] = state[L.in(b, p)];
+            counters_.toOutlet[b][p] = state[L.toOutlet(b, p)];
+            counters_.out[b][p] = state[L.out(b, p)];
         }
-        for (std::size_t p = 0; p < L.nP; ++p) counters_.lost[p] = state[L.lost(p)];
-        return;
-    }
-    // no state: the mean normal velocity of each outlet's buffer particles
-    uRef_.assign(obs.size(), 0);
-    std::vector<scalar> count(obs.size(), 0);
-    const int nW = int(model_.walls.size());
-    for (std::size_t i = 0; i < P_.nOwned; ++i)
-    {
-        if (P_.kind[i] != outletKind) continue;
-        const int o = P_.patch[i] - nW;
-        uRef_[o] += dot(Vec3(P_.ux[i], P_.uy[i], P_.uz[i]), obs[o].fp.normal);
-        count[o] += 1;
-    }
-    for (std::size_t o = 0; o < obs.size(); ++o) if (count[o] > 0) uRef_[o] /= count[o];
+    for (std::size_t p = 0; p < L.nP; ++p) counters_.lost[p] = state[L.lost(p)];
+    for (std::size_t k = 0; k < L.nR; ++k) uRef_[k] = state[L.uRef(k)];
 }
 
 std::size_t sphSolver::bytesPerParticle() const
@@ -207,7 +212,7 @@ void sphSolver::predictBuffers(scalar dt)
         {
             const auto& ob = obs[P_.patch[i] - nW];
             const Vec3 r(P_.x[i], P_.y[i], P_.z[i]);
-            const Vec3 d = (hdt*ob.ramp.value(time_)*ob.profile->meanNormal(r))*ob.fp.normal;
+            const Vec3 d = (hdt*inletFactor(ob, time_)*ob.profile->meanNormal(r))*ob.fp.normal;
             P_.xp[i] = r.x + d.x; P_.yp[i] = r.y + d.y; P_.zp[i] = r.z + d.z;
             P_.rhop[i] = P_.rho[i];
         }
@@ -235,9 +240,9 @@ void sphSolver::correctBuffers(scalar dt)
         {
             const auto& ob = obs[P_.patch[i] - nW];
             Vec3 r(P_.x[i], P_.y[i], P_.z[i]);
-            r += (dt*ob.ramp.value(tMid)*ob.profile->meanNormal(r))*ob.fp.normal;
+            r += (dt*inletFactor(ob, tMid)*ob.profile->meanNormal(r))*ob.fp.normal;
             P_.x[i] = r.x; P_.y[i] = r.y; P_.z[i] = r.z;
-            const Vec3 u = ob.profile->velocity(r, tEnd, ob.ramp.value(tEnd));
+            const Vec3 u = ob.profile->velocity(r, tEnd, inletFactor(ob, tEnd));
             P_.ux[i] = u.x; P_.uy[i] = u.y; P_.uz[i] = u.z;
         }
         else
@@ -291,12 +296,26 @@ void sphSolver::step(scalar dt)
     {
         const auto& obs = model_.openBoundaries;
         const int nW = int(model_.walls.size());
-        std::vector<scalar> sum(obs.size(), 0), cnt(obs.size(), 0);
+        std::vector<scalar> sum(uRef_.size(), 0), cnt(uRef_.size(), 0);
         for (std::size_t i = 0; i < P_.nOwned; ++i)
-            if (P_.kind[i] == outletKind) { sum[P_.patch[i] - nW] += mirrorUn_[i]; cnt[P_.patch[i] - nW] += 1; }
-        for (std::size_t o = 0; o < obs.size(); ++o)
-            if (!obs[o].isInlet() && cnt[o] > 0)
-                uRef_[o] += std::min(scalar(1), dt/obs[o].relaxTime)*(sum[o]/cnt[o] - uRef_[o]);
+            if (P_.kind[i] == outletKind)
+            {
+                const auto& ob = obs[P_.patch[i] - nW];
+                const std::size_t k = ob.binOffset + std::size_t(ob.binOf(Vec3(P_.xp[i], P_.yp[i], P_.zp[i])));
+                sum[k] += mirrorUn_[i];
+                cnt[k] += 1;
+            }
+        for (const auto& ob : obs)
+        {
+            if (ob.isInlet()) continue;
+            const scalar w = std::min(scalar(1), dt/ob.relaxTime);
+            for (std::size_t k = ob.binOffset; k < ob.binOffset + std::size_t(ob.nBins()); ++k)
+            {
+                if (cnt[k] == 0) continue;
+                const scalar mean = sum[k]/cnt[k];
+                uRef_[k] = std::isnan(uRef_[k]) ? mean : uRef_[k] + w*(mean - uRef_[k]);
+            }
+        }
     }
     time_ += dt;
     afterStep();
@@ -566,7 +585,7 @@ void sphSolver::bufferPass(const boundKernel<K, D>& kern)
         scalar p;
         if (kb == inletKind)
         {
-            const Vec3 u = ob.profile->velocity(xb, t, ob.ramp.value(t));
+            const Vec3 u = ob.profile->velocity(xb, t, inletFactor(ob, t));
             P.uxp[b] = u.x; P.uyp[b] = u.y; P.uzp[b] = D == 3 ? u.z : scalar(0);
             p = ob.pressurePrescribed ? ob.pressure.value(t) : (any ? out[0] : ph.eos.p(P.rho[b]));
         }
@@ -577,11 +596,11 @@ void sphSolver::bufferPass(const boundKernel<K, D>& kern)
             const scalar un = dot(u, nrm);
             mirrorUn_[b] = un;
             p = pOut;
-            if (ob.treatment == openBoundaryPatch::outletTreatment::characteristic && any)
+            const scalar uRef = uRef_[ob.binOffset + std::size_t(ob.binOf(xb))];
+            if (ob.treatment == openBoundaryPatch::outletTreatment::characteristic && any && !std::isnan(uRef))
             {
                 scalar unB;
-                openBoundary::characteristicOutlet(out[0], un, pOut, uRef_[P.patch[b] - nW], ph.eos.rho0, ph.eos.c,
-                                                   p, unB);
+                openBoundary::characteristicOutlet(out[0], un, pOut, uRef, ph.eos.rho0, ph.eos.c, p, unB);
                 u += (unB - un)*nrm;
             }
             P.uxp[b] = u.x; P.uyp[b] = u.y; P.uzp[b] = D == 3 ? u.z : scalar(0);
@@ -858,7 +877,7 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
         Vec3 r(P_.x[j], P_.y[j], P_.z[j]);
         do r -= ob.depth*ob.fp.normal; while (ob.fp.s(r) >= 0);
         P_.x[j] = r.x; P_.y[j] = r.y; P_.z[j] = r.z;
-        const Vec3 u = ob.profile->velocity(r, time_, ob.ramp.value(time_));
+        const Vec3 u = ob.profile->velocity(r, time_, inletFactor(ob, time_));
         P_.ux[j] = u.x; P_.uy[j] = u.y; P_.uz[j] = model_.dim == 3 ? u.z : scalar(0);
         P_.ax[j] = P_.ay[j] = P_.az[j] = 0;
         P_.drho[j] = 0;

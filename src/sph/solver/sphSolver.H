@@ -98,6 +98,10 @@ public:
 
     const openBoundaryCounters& boundaryCounters() const { return counters_; }
 
+    //- Per open boundary: the factor on the inlet profile that makes the lattice
+    //  columns of its buffer deliver rho0 Ubar A exactly (outlets: 1)
+    const std::vector<scalar>& inletScale() const { return inletScale_; }
+
     //- Density and pressure at the current (not predicted) positions, for output
     void updateOutputFields();
 
@@ -169,9 +173,11 @@ private:
     bool hasBuffers_ = false;
     scalar time_ = 0, stageTime_ = 0;
     label nextId_ = 0;
-    std::vector<double> uRef_;          // per open boundary (inlets: unused)
+    std::vector<double> uRef_;          // per reference tile of the outlets (NaN: not yet seen)
     std::vector<scalar> mirrorUn_;      // per particle: extrapolated u_n of outlet buffers
     openBoundaryCounters counters_;
+    std::vector<scalar> inletScale_;
+    scalar inletFactor(const openBoundaryPatch& ob, scalar t) const;   // ramp(t) x inletScale
     label fastestParticle() const;                 // id of the particle at stats_.maxMach                              // periodic wrap, escapes, wall check
     void computeStatistics();
 };

@@ -1,0 +1,199 @@
+"""channelInletOutlet: a channel fed by an inlet develops plane Poiseuille flow.
+
+Measured on a case run by sphFoam (tutorials/channelInletOutlet):
+
+profile error
+    Over the written times in [t0, t1], the fluid particles within a slab of width
+    ``2 dx`` around x_probe are binned by y into the lattice rows (bins of dx between
+    the plates). Each particle's u_x is compared with the fully developed profile of
+    the same flow rate at its own height, u(y) = 1.5 Ubar (1 - eta^2/b^2), eta = y - b
+    (the rows near the plates sit up to 0.1 dx off their lattice height, so a bin
+    centre would mis-place them), and the differences are averaged per row:
+
+        e = max_rows |mean_row(u_i - u_exact(y_i))| / (1.5 Ubar)
+
+mass flow (postProcessing/<name>/<start>/massFlow.dat of openBoundaryFlux)
+    Over the rows in [t0, t1]: the time means of the inflow, the outflow and the
+    prescribed flow (rho0 Ubar H). Reported:
+
+        imbalance = |<in> - <out>| / <in>       (steady: the domain neither fills nor drains)
+        inflow    = <in> / <prescribed> - 1     (what the inlet delivers)
+        drift     = (M(t1) - M(t0)) / (<in> (t1 - t0))   (mass change of the domain)
+        balance   = max |balance| / M           (the bookkeeping identity, round-off)
+
+Command line::
+
+    python -m sph4foam.channel compare --case DIR [--x-probe 0.004] [--t0 1 --t1 2]
+        [--Ubar 0.01 --b 5e-4] [--out-csv F] [--out-png F]
+        [--tolerance-profile 0.02 --tolerance-mass 0.005]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .particles import KIND_FLUID, read_particles, time_series
+
+__all__ = ["profile", "read_mass_flow", "mass_figures", "main"]
+
+
+def profile(case_dir, x_probe: float, t0: float, t1: float, b: float, Ubar: float, y0: float = 0.0):
+    """Per lattice row: the mean height, the time-mean u_x, the time-mean u_x - u_exact(y),
+    and the number of samples."""
+    sums = None
+    counts = None
+    edges = None
+    for t, path in time_series(case_dir):
+        if t < t0 - 1e-12 or t > t1 + 1e-12:
+            continue
+        d = read_particles(path)
+        dx = float(d["dx"])
+        if edges is None:
+            n = int(round(2 * b / dx))
+            edges = y0 + dx * np.arange(n + 1)
+            sums = np.zeros(n)
+            counts = np.zeros(n)
+            dsum = np.zeros(n)
+            ysum = np.zeros(n)
+        fluid = d["kind"] == KIND_FLUID
+        x, y = d["points"][:, 0], d["points"][:, 1]
+        sel = fluid & (np.abs(x - x_probe) <= dx)
+        rows = np.digitize(y[sel], edges) - 1
+        ok = (rows >= 0) & (rows < len(sums))
+        u = d["U"][sel][ok, 0]
+        ys = y[sel][ok]
+        np.add.at(sums, rows[ok], u)
+        np.add.at(dsum, rows[ok], u - exact(ys, Ubar, b, y0))
+        np.add.at(ysum, rows[ok], ys)
+        np.add.at(counts, rows[ok], 1)
+    if edges is None:
+        raise SystemExit(f"{case_dir}: no written time in [{t0}, {t1}]")
+    with np.errstate(invalid="ignore"):
+        return ysum / counts, sums / counts, dsum / counts, counts
+
+
+def exact(y, Ubar: float, b: float, y0: float = 0.0):
+    eta = y - y0 - b
+    return 1.5 * Ubar * (1 - (eta / b) ** 2)
+
+
+def read_mass_flow(case_dir, name: str = "massFlow"):
+    """Columns of every massFlow.dat of the function object, in time order (restarts joined)."""
+    base = Path(case_dir) / "postProcessing" / name
+    files = sorted(base.glob("*/massFlow.dat"), key=lambda p: float(p.parent.name))
+    if not files:
+        raise SystemExit(f"{base}: no massFlow.dat (is the openBoundaryFlux function object in controlDict?)")
+    header, rows = None, []
+    for f in files:
+        for line in f.read_text().splitlines():
+            if line.startswith("# Time"):
+                header = line[2:].split("\t")
+            elif line and not line.startswith("#"):
+                rows.append([float(v) for v in line.split("\t")])
+    data = np.array(rows)
+    data = data[np.argsort(data[:, 0], kind="stable")]
+    return {k: data[:, i] for i, k in enumerate(header)}
+
+
+def mass_figures(flow: dict, t0: float, t1: float, phase: str = "water") -> dict:
+    t = flow["Time"]
+    sel = (t > t0 + 1e-12) & (t <= t1 + 1e-12)
+    if not sel.any():
+        raise SystemExit(f"no massFlow rows in ({t0}, {t1}]")
+    dt = np.diff(np.concatenate([[t0], t[sel]]))
+    mean = lambda k: float(np.sum(flow[k][sel] * dt) / np.sum(dt))
+    ins = sum(mean(k) for k in flow if k.startswith("in_"))
+    outs = sum(mean(k) for k in flow if k.startswith("out_") and k.endswith("_" + phase))
+    prescribed = sum(mean(k) for k in flow if k.startswith("prescribed_"))
+    M = flow["M_" + phase]
+    i0 = int(np.argmin(np.abs(t - t0)))
+    i1 = np.flatnonzero(sel)[-1]
+    return {
+        "in": ins, "out": outs, "prescribed": prescribed,
+        "imbalance": abs(ins - outs) / ins,
+        "inflow": ins / prescribed - 1 if prescribed else float("nan"),
+        "drift": (M[i1] - M[i0]) / (ins * (t[i1] - t[i0])),
+        "balance": float(np.max(np.abs(flow["balance_" + phase])) / np.max(M)),
+        "N_mean": float(np.mean(flow["N_" + phase][sel])),
+        "N_range": float(np.ptp(flow["N_" + phase][sel])),
+    }
+
+
+def cmd_compare(a) -> int:
+    y, u, du, n = profile(a.case, a.x_probe, a.t0, a.t1, a.b, a.Ubar)
+    ue = exact(y, a.Ubar, a.b)
+    err = np.abs(du) / (1.5 * a.Ubar)
+    e = float(np.nanmax(err))
+    m = mass_figures(read_mass_flow(a.case), a.t0, a.t1)
+    print(f"channelInletOutlet {a.case}: x_probe {a.x_probe}, t in [{a.t0}, {a.t1}]")
+    print(f"  profile: max |u - u_exact|/(1.5 Ubar) = {e:.4f} over {len(y)} rows "
+          f"({int(n.min())}..{int(n.max())} samples per row); centreline u/(1.5 Ubar) = "
+          f"{np.nanmax(u)/(1.5*a.Ubar):.4f}")
+    print(f"  mass flow: in {m['in']:.6g}  out {m['out']:.6g}  prescribed {m['prescribed']:.6g}  "
+          f"imbalance {m['imbalance']:.2e}  inflow vs prescribed {m['inflow']:+.2e}  "
+          f"drift {m['drift']:+.2e}  bookkeeping {m['balance']:.1e}  N {m['N_mean']:.0f} (range {m['N_range']:.0f})")
+    if a.out_csv:
+        with open(a.out_csv, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["y", "u_sph", "u_exact", "error_rel", "samples"])
+            for row in zip(y, u, ue, err, n):
+                w.writerow([f"{v:.6g}" for v in row])
+        with open(Path(a.out_csv).with_name(Path(a.out_csv).stem + "_summary.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["profile_error"] + list(m))
+            w.writerow([f"{e:.6g}"] + [f"{v:.6g}" for v in m.values()])
+    if a.out_png:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(5, 4))
+        yy = np.linspace(0, 2 * a.b, 200)
+        ax.plot(exact(yy, a.Ubar, a.b) / a.Ubar, yy / (2 * a.b), "k-", label="Poiseuille, same flow rate")
+        ax.plot(u / a.Ubar, y / (2 * a.b), "o", ms=4, label=f"SPH at x = {a.x_probe:g}")
+        ax.set_xlabel("u / Ubar")
+        ax.set_ylabel("y / H")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(a.out_png, dpi=120)
+    ok = True
+    if a.tolerance_profile is not None and not e <= a.tolerance_profile:
+        print(f"FAILED: profile error {e:.4f} > {a.tolerance_profile}")
+        ok = False
+    if a.tolerance_mass is not None:
+        for k in ("imbalance", "inflow"):
+            if not abs(m[k]) <= a.tolerance_mass:
+                print(f"FAILED: mass {k} {m[k]:.2e} > {a.tolerance_mass}")
+                ok = False
+        if not m["balance"] <= 1e-9:
+            print(f"FAILED: bookkeeping balance {m['balance']:.1e}: a particle was created or lost uncounted")
+            ok = False
+    if ok and (a.tolerance_profile is not None or a.tolerance_mass is not None):
+        print("PASSED")
+    return 0 if ok else 1
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m sph4foam.channel", description=__doc__.split("\n")[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    c = sub.add_parser("compare", help="profile and mass flow of a channelInletOutlet case")
+    c.add_argument("--case", required=True)
+    c.add_argument("--x-probe", type=float, default=0.004)
+    c.add_argument("--t0", type=float, default=1.0)
+    c.add_argument("--t1", type=float, default=2.0)
+    c.add_argument("--Ubar", type=float, default=0.01)
+    c.add_argument("--b", type=float, default=5e-4)
+    c.add_argument("--out-csv")
+    c.add_argument("--out-png")
+    c.add_argument("--tolerance-profile", type=float)
+    c.add_argument("--tolerance-mass", type=float)
+    a = p.parse_args(argv)
+    return cmd_compare(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
