@@ -81,7 +81,7 @@ std::vector<openBoundaryPatch> readOpenBoundaries(const dictionary& setup, const
                         ? openBoundaryPatch::outletTreatment::none : openBoundaryPatch::outletTreatment::characteristic;
             scalar cMax = 0;
             for (const auto& ph : model.phases) cMax = std::max(cMax, ph.eos.c);
-            p.relaxTime = 10*p.depth/cMax;
+            p.relaxTime = 100*p.depth/cMax;
             if (d.found("relaxTime") && !isWord("relaxTime", "auto"))
             {
                 p.relaxTime = d.get<scalar>("relaxTime");

@@ -32,7 +32,7 @@ Description
                         p_b = p_out + J2/2, u_n,b = U_ref + J2/(2 rho c).
                         U_ref is the buffer's mean u_n per tile of dx over the
                         footprint (a sheared profile is its own reference), relaxed
-                        with the time constant relaxTime (default 10 L/c), so that a
+                        with the time constant relaxTime (default 100 L/c), so that a
                         pressure pulse leaves through the outlet while the mean
                         level follows the flow.
     with rho c of each particle's own phase.
@@ -65,7 +65,7 @@ Usage (system/sphSetParticlesDict)
             layers      auto;
             pressure    0;                  // p_out, a Function1 of time
             nonReflecting characteristic;   // characteristic | none
-            relaxTime   auto;               // U_ref's time constant (auto: 10 L/c)
+            relaxTime   auto;               // U_ref's time constant (auto: 100 L/c)
         }
     }
 \*---------------------------------------------------------------------------*/

@@ -814,7 +814,9 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
     //                                         one buffer depth upstream
     //   fluid in an outlet's buffer        -> outlet buffer
     //   outlet buffer with s >= depth      -> deleted (outflow)
-    //   outlet buffer back upstream (s < 0) or out of the footprint -> fluid
+    //   outlet buffer back upstream (s < 0)   -> fluid (one that drifts sideways
+    //                                         past the footprint stays a buffer
+    //                                         particle: it would be inside a wall)
     // Serial, in index order, with the new particles created in (patch, id) order:
     // the same in every run and with any number of threads.
     const auto& obs = model_.openBoundaries;
@@ -857,7 +859,7 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
                 remove[i] = 1;
                 counters_.out[o][P_.phase[i]] += P_.m[i];
             }
-            else if (s < 0 || !ob.fp.inside(r, tol))
+            else if (s < 0)
             {
                 P_.kind[i] = fluidKind;
                 counters_.toOutlet[o][P_.phase[i]] -= P_.m[i];
