@@ -154,7 +154,17 @@ sphModel sphModel::read(const fs::path& caseDir)
 
     // system/sphSchemes
     const dictionary schemes = readCaseDict(caseDir, "system/sphSchemes");
-    schemes.checkKeys({"kernel", "hByDx", "timeIntegration", "timeStep", "blowUp"});
+    schemes.checkKeys({"kernel", "hByDx", "timeIntegration", "timeStep", "blowUp", "particleShifting"});
+    if (const dictionary* ps = schemes.findDict("particleShifting"))
+    {
+        ps->checkKeys({"type", "coefficient", "maxShift"});
+        model.shifting.on = ps->getWord("type", {"none", "Skillen"}, "none") == "Skillen";
+        model.shifting.coefficient = ps->getOrDefault<scalar>("coefficient", model.shifting.coefficient);
+        model.shifting.maxShift = ps->getOrDefault<scalar>("maxShift", model.shifting.maxShift);
+        if (!(model.shifting.coefficient > 0) || !(model.shifting.maxShift > 0 && model.shifting.maxShift <= 0.5))
+            fatalIOError("particleShifting needs coefficient > 0 and 0 < maxShift <= 0.5 (a fraction of dx per step)",
+                         ps->location(), ps->scope());
+    }
     if (const dictionary* bu = schemes.findDict("blowUp"))
     {
         bu->checkKeys({"maxMach", "deltaTCollapse", "maxStrandedFraction"});
@@ -209,6 +219,9 @@ sphModel sphModel::read(const fs::path& caseDir)
                          "the density at a free surface); remove 'density summation' or use model multiphase",
                          phases.location("density"), phases.scopedKey("density"), {"continuity"});
         model.density = dens == "continuity" ? densityMode::continuity : densityMode::summation;
+        if (model.mode == "freeSurface" && model.shifting.on)
+            fatalError("particleShifting (system/sphSchemes) needs a filled domain: at a free surface grad C is "
+                       "large and would push the particles out. Use 'type none' with model freeSurface", "sphModel");
         model.viscosity = phases.getWord("viscosity", {"cleary", "none"}, "cleary") == "cleary";
         model.pressureForce = phases.getWord("pressureForce", {"paper", "HuAdams"}, "paper");
         model.interfaceBlending = phases.getWord("interfacePressure", {"none", "blended"}, "none") == "blended";
@@ -327,6 +340,9 @@ void sphModel::report(std::ostream& os) const
        << " x its first value, NaN"
        << (phases.size() > 1 ? ", more than " + std::to_string(blowUp.maxStrandedFraction) + " of a phase stranded in another"
                              : std::string()) << "\n"
+       << "    particle shifting " << (shifting.on ? "Skillen (dr = -" + std::to_string(shifting.coefficient)
+                                         + " h |u| dt grad C, at most " + std::to_string(shifting.maxShift) + " dx per step)"
+                                       : std::string("none")) << "\n"
        << "    phases            " << phases.size() << "\n";
     for (const auto& p : phases)
         os << "        " << std::left << std::setw(12) << p.name << std::right

@@ -164,6 +164,22 @@ struct blowUpControls
     scalar maxStrandedFraction = 0.02;
 };
 
+//- Particle shifting (system/sphSchemes, particleShifting { type Skillen; coefficient 2;
+//  maxShift 0.1; }): not part of the reference formulation, opt-in. After each step
+//  a fluid particle moves by dr = -A h |u| dt grad C, grad C = sum_b V_b grad W_ab
+//  over every neighbour (all phases, walls, buffers: C is about 1 everywhere in a
+//  filled domain), at most maxShift dx (Skillen et al. 2013, after Lind et al.
+//  2012). It keeps the particles from disordering where stresses are small next
+//  to the pressure (laminar duct flow at low Re: the zeroth-order error of the
+//  pressure sum in a disordered arrangement acts as a yield stress). Not for the
+//  freeSurface mode (grad C is large at a free surface).
+struct shiftingControls
+{
+    bool on = false;
+    scalar coefficient = 2;
+    scalar maxShift = 0.1;
+};
+
 struct timeStepControls
 {
     scalar C1 = 0.5, C2 = 0.06, C3 = 0.25, C4 = 0.5;
@@ -200,6 +216,7 @@ struct sphModel
     scalar R = 0;                   // support radius
     timeStepControls dt;
     blowUpControls blowUp;
+    shiftingControls shifting;
 
     // physics
     word mode = "multiphase";

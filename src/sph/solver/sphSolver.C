@@ -130,7 +130,8 @@ void sphSolver::setBoundaryState(const std::vector<double>& state)
 std::size_t sphSolver::bytesPerParticle() const
 {
     const std::size_t n = std::max<std::size_t>(P_.nOwned, 1);
-    std::size_t work = nearWall_.capacity() + pack_.capacity()*sizeof(packedState);
+    std::size_t work = nearWall_.capacity() + pack_.capacity()*sizeof(packedState)
+                     + (gradC_.capacity() + mirrorUn_.capacity())*sizeof(scalar);
     for (const auto* v : {&gcx_, &gcy_, &gcz_, &nx_, &ny_, &nz_, &kappa_, &sigma_, &dist_})
         work += v->capacity()*sizeof(scalar);
     for (const auto& v : smooth_) work += v.capacity()*sizeof(scalar);
@@ -195,6 +196,25 @@ void sphSolver::correct(scalar dt)
 {
     predictorCorrector::correct(P_, dt, model_.density == densityMode::continuity);
     if (hasBuffers_) correctBuffers(dt);
+    if (model_.shifting.on) shiftParticles(dt);
+}
+
+void sphSolver::shiftParticles(scalar dt)
+{
+    // dr = -A h |u| dt grad C (Skillen et al. 2013), grad C of the evaluation at the
+    // predicted state, limited to maxShift dx
+    const scalar A = model_.shifting.coefficient, h = model_.h, maxDr = model_.shifting.maxShift*model_.dx;
+    #pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < P_.nOwned; ++i)
+    {
+        if (P_.kind[i] != fluidKind || 3*i + 2 >= gradC_.size()) continue;
+        const scalar u = std::sqrt(P_.ux[i]*P_.ux[i] + P_.uy[i]*P_.uy[i] + P_.uz[i]*P_.uz[i]);
+        const scalar D = A*h*u*dt;
+        scalar sx = -D*gradC_[3*i], sy = -D*gradC_[3*i + 1], sz = model_.dim == 3 ? -D*gradC_[3*i + 2] : scalar(0);
+        const scalar s = std::sqrt(sx*sx + sy*sy + sz*sz);
+        if (s > maxDr) { const scalar f = maxDr/s; sx *= f; sy *= f; sz *= f; }
+        P_.x[i] += sx; P_.y[i] += sy; P_.z[i] += sz;
+    }
 }
 
 void sphSolver::predictBuffers(scalar dt)
@@ -671,6 +691,8 @@ void sphSolver::forcePass(const boundKernel<K, D>&)
     const bool huAdams = model_.pressureForce == "HuAdams";
     const bool surfaceTension = model_.surfaceTension.on;
     const scalar diffBase = 2*model_.delta*model_.h;
+    const bool shifting = model_.shifting.on;
+    if (shifting) gradC_.assign(3*P.nOwned, 0);
     const packedState* __restrict pk = pack_.data();
     const std::size_t n = P.nOwned;
 
@@ -686,7 +708,7 @@ void sphSolver::forcePass(const boundKernel<K, D>&)
         const std::uint32_t* nb = cells_.begin(a);
         const scalar* Fv = cells_.values(a);
         const std::size_t m = std::size_t(cells_.end(a) - nb), mF = cells_.nFluidNeighbours(a);
-        scalar fx = 0, fy = 0, fz = 0, dr = 0;
+        scalar fx = 0, fy = 0, fz = 0, dr = 0, cx = 0, cy = 0, cz = 0;
         label sameFluid = 0;
 
         // One body for both segments of a's list, each branch-free: the fluid
@@ -715,6 +737,7 @@ void sphSolver::forcePass(const boundKernel<K, D>&)
                     s += pairTerms::viscous(Kv, VaVb, mu, uabr, r2, eta2, F);
                 }
                 fx += s*dx; fy += s*dy; fz += s*dz;
+                if (shifting) { const scalar c = B.V*F; cx += c*dx; cy += c*dy; cz += c*dz; }
                 if (fluidB) sameFluid += B.phase == A.phase;
                 if (continuity)
                 {
@@ -745,6 +768,7 @@ void sphSolver::forcePass(const boundKernel<K, D>&)
         P.drho[a] = continuity ? dr : 0;
         nearWall_[a] = m > mF;
         stranded_[a] = mF > 0 && sameFluid == 0;
+        if (shifting) { gradC_[3*a] = cx; gradC_[3*a + 1] = cy; gradC_[3*a + 2] = cz; }
     }
 }
 

@@ -164,6 +164,9 @@ private:
     template<class K, int D> void wallPass(const boundKernel<K, D>& kern);
     template<class K, int D> void forcePass(const boundKernel<K, D>& kern);
     void afterStep();
+    //- Particle shifting (opt-in): grad C of the last force pass, per owned particle (x y z)
+    std::vector<scalar> gradC_;
+    void shiftParticles(scalar dt);
     //- Open boundaries: buffers' pressure, density and velocity at the predicted
     //  state (after the density pass), their kinematics, and the crossings
     template<class K, int D> void bufferPass(const boundKernel<K, D>& kern);
