@@ -157,6 +157,7 @@ domain {{ min (-{Rw:g} -{Rw:g} -{zin:g}); max ({Rw:g} {Rw:g} {zmax:g}); }}
 walls
 {{
     pipe {{ boundary noSlip; side outside; geometry {{ type cylinder; point1 (0 0 -1); point2 (0 0 1); radius {Ro}; }} }}
+    lip  {{ boundary noSlip; geometry {{ type annulus; point1 (0 0 -1); point2 (0 0 {zlip}); innerRadius {Ri}; outerRadius {Rl}; }} }}
 }}
 openBoundaries
 {{
@@ -169,7 +170,7 @@ openBoundaries
     gasIn
     {{
         type inlet; phase gas;
-        geometry {{ type annulus; centre (0 0 0); normal (0 0 1); innerRadius {Ri}; outerRadius {Ro}; }}
+        geometry {{ type annulus; centre (0 0 0); normal (0 0 1); innerRadius {Rl}; outerRadius {Ro}; }}
         profile {{ type laminar; mean {Ug}; }}
     }}
     out
@@ -196,13 +197,17 @@ viscosity cleary;
 
 
 def test_coaxial_3d_inflow(tmp_path):
-    """A disc inlet inside an annular inlet, two phases, laminar profiles, one outlet (3D)."""
+    """A disc inlet inside an annular inlet, two phases, laminar profiles, one outlet (3D).
+
+    A separator lip (3 dx thick) runs along the buffers and 2 dx past the marker, so that
+    each stream leaves its inlet as the duct flow its profile describes."""
     case = copy_case(TUTORIALS / "channelInletOutlet" / "channel", tmp_path / "coaxial")
     dx = 1e-3
-    Ri, Ro, Ul, Ug = 3 * dx, 6 * dx, 0.5, 1.0
+    Ri, Rl, Ro, Ul, Ug = 3 * dx, 6 * dx, 9 * dx, 0.5, 1.0
     L = 16 * dx
     write(case, "system/sphSetParticlesDict",
-          COAXIAL.format(dx=dx, Rw=Ro + 3 * dx, zin=4 * dx, zmax=L + 4 * dx, Ro=Ro, Ri=Ri, Ul=Ul, Ug=Ug, zout=L))
+          COAXIAL.format(dx=dx, Rw=Ro + 3 * dx, zin=4 * dx, zmax=L + 4 * dx, Ro=Ro, Ri=Ri, Rl=Rl, zlip=2 * dx,
+                         Ul=Ul, Ug=Ug, zout=L))
     write(case, "constant/phaseProperties", PHASES)
     (case / "system" / "parameters").unlink()
     # half a flow-through time of the gas, the rates written every 50 steps
@@ -221,13 +226,13 @@ def test_coaxial_3d_inflow(tmp_path):
     # the rates delivered over the run against rho0 Ubar A, within the granularity of whole particles
     dt = np.diff(np.concatenate([[0.0], t]))
     for patch, rho0, U, area in (("liquidIn", 1000, Ul, math.pi * Ri**2),
-                                 ("gasIn", 100, Ug, math.pi * (Ro**2 - Ri**2))):
+                                 ("gasIn", 100, Ug, math.pi * (Ro**2 - Rl**2))):
         delivered = np.sum(flow["in_" + patch] * dt)
         prescribed = rho0 * U * area * t[-1]
         assert flow["prescribed_" + patch][-1] == pytest.approx(rho0 * U * area, rel=1e-9)
         particle_mass = rho0 * dx**3
         # whole particles cross the marker: within one footprint's worth of particles
-        columns = {"liquidIn": 32, "gasIn": 80}[patch]
+        columns = {"liquidIn": 32, "gasIn": 140}[patch]
         assert abs(delivered - prescribed) <= columns * particle_mass, (patch, delivered, prescribed)
     last = read_particles(time_series(case)[-1][1])
     ids = last["id"]
@@ -243,7 +248,24 @@ def test_coaxial_3d_inflow(tmp_path):
     uz = last["point_data"]["U"][:, 2]
     assert np.allclose(uz[inl], scale * 2 * Ul * (1 - (r[inl] / Ri) ** 2), rtol=1e-5, atol=1e-12)
     gas = (kinds == KIND_INLET) & (phase == 1)
-    assert (r[gas] >= Ri - 1e-9).all() and (uz[gas] >= 0).all() and uz[gas].max() > Ug
+    assert (r[gas] >= Rl - 1e-9).all() and (uz[gas] >= 0).all() and uz[gas].max() > Ug
+    # the fluid within 1 dx downstream of the marker, still between the walls of its duct,
+    # carries the prescribed profile: the mean of |u_z - U_profile(r)| over each phase's
+    # particles there, relative to its Ubar. Measured: liquid 0.072, gas 0.070 at this
+    # resolution (3 particles per radius of the liquid duct, 3 across the gas gap); a
+    # uniform profile in place of the laminar one would give 0.56 (liquid).
+    scale_g = float(re.search(r"Inlet gasIn: profile scaled by (\S+)", log).group(1))
+    lam = math.log(Ro / Rl)
+    annulus = lambda rr: 2 * Ug * (Ro**2 - rr**2 - (Ro**2 - Rl**2) * np.log(Ro / rr) / lam) / (
+        Ro**2 + Rl**2 - (Ro**2 - Rl**2) / lam)
+    z = last["points"][:, 2]
+    near = (kinds == 0) & (z > 0) & (z < dx)
+    liq, gs = near & (phase == 0) & (r < Ri), near & (phase == 1) & (r > Rl) & (r < Ro)
+    err_l = np.mean(np.abs(uz[liq] - scale * 2 * Ul * (1 - (r[liq] / Ri) ** 2))) / Ul
+    err_g = np.mean(np.abs(uz[gs] - scale_g * annulus(r[gs]))) / Ug
+    print(f"coaxial: mean |u_z - U(r)|/Ubar within 1 dx of the marker: liquid {err_l:.4f}, gas {err_g:.4f} "
+          f"({liq.sum()} and {gs.sum()} particles)")
+    assert err_l < 0.15 and err_g < 0.15
     # nothing blew up: every fluid particle moves downstream at a sane speed
     fl = kinds == 0
     assert np.isfinite(last["point_data"]["U"][fl]).all()

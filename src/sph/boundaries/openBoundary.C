@@ -33,9 +33,11 @@ std::vector<openBoundaryPatch> readOpenBoundaries(const dictionary& setup, const
         const word type = d.getWord("type", {"inlet", "outlet"});
         p.kind = type == "inlet" ? openBoundaryPatch::kindType::inlet : openBoundaryPatch::kindType::outlet;
         if (p.isInlet())
-            d.checkKeys({"type", "phase", "geometry", "layers", "pressure", "profile", "ramp"});
+            d.checkKeys({"type", "phase", "geometry", "layers", "pressure", "profile", "ramp", "extrapolation"});
         else
-            d.checkKeys({"type", "geometry", "layers", "pressure", "nonReflecting", "relaxTime"});
+            d.checkKeys({"type", "geometry", "layers", "pressure", "nonReflecting", "relaxTime", "extrapolation"});
+        p.firstOrder = d.getWord("extrapolation", {"zerothOrder", "firstOrder"},
+                                 p.isInlet() ? "zerothOrder" : "firstOrder") == "firstOrder";
         p.fp = patchFootprint::read(d.subDict("geometry"), model.dim);
 
         // layers: auto or an integer >= the support

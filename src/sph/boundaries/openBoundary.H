@@ -43,7 +43,12 @@ Description
         [ sum V gradW    sum V gradW (x_a-x_m)^T ] [ grad f    ] = [ sum V f gradW]
     (gradW = grad_x W(x_m - x_a)); f_b = f(x_m) + (x_b - x_m).grad f. Where the
     system is singular (few neighbours, near a corner) the Shepard value
-    sum V f W / sum V W is used (zeroth order).
+    sum V f W / sum V W is used (zeroth order). 'extrapolation zerothOrder |
+    firstOrder' chooses per patch. Defaults: the outlet extrapolates its
+    velocity (and the characteristic's J2) to first order; the inlet its
+    pressure to zeroth order: the first-order extrapolation over up to two
+    buffer depths amplified the pressure noise of a 3D coaxial inflow at Re 300
+    into backflow through the marker and a blow-up (zeroth order: no blow-up).
 
 Usage (system/sphSetParticlesDict)
     openBoundaries
@@ -55,6 +60,7 @@ Usage (system/sphSetParticlesDict)
             geometry    { type rectangle; centre (0 0 0); normal (1 0 0); halfExtents (0.5 0 0); }
             layers      auto;               // auto: the kernel support (x (2 + normalSmoothing) with surface tension)
             pressure    extrapolated;       // extrapolated | a value or Function1 of time (prescribed)
+            extrapolation zerothOrder;      // zerothOrder (inlet default) | firstOrder
             profile     { type uniform; mean 1; }       // see inletProfile.H
             ramp        1;                  // Function1 of time multiplying the velocity
         }
@@ -107,6 +113,9 @@ struct openBoundaryPatch
 
     // both: prescribed pressure (outlet: p_out)
     function1 pressure;
+    //- extrapolation from the mirror point: first order (corrected gradient) or
+    //  zeroth order (Shepard); defaults: inlet zeroth, outlet first (see above)
+    bool firstOrder = false;
 
     // outlet
     outletTreatment treatment = outletTreatment::characteristic;

@@ -369,9 +369,10 @@ void sphModel::report(std::ostream& os) const
                << o.layers << " layers";
             if (o.isInlet())
                 os << "  phase " << phases[o.phase].name << "  mean U " << o.profile->mean() << "  pressure "
-                   << (o.pressurePrescribed ? "prescribed" : "extrapolated (first order, mirror point)");
+                   << (o.pressurePrescribed ? std::string("prescribed")
+                       : std::string("extrapolated from the mirror point (") + (o.firstOrder ? "first" : "zeroth") + " order)");
             else
-                os << "  pressure prescribed, "
+                os << "  velocity extrapolated (" << (o.firstOrder ? "first" : "zeroth") << " order), pressure prescribed, "
                    << (o.treatment == openBoundaryPatch::outletTreatment::characteristic
                        ? "characteristic non-reflecting (relaxTime " + std::to_string(o.relaxTime) + ")"
                        : std::string("no non-reflecting treatment"));

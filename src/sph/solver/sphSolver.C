@@ -601,7 +601,7 @@ void sphSolver::bufferPass(const boundKernel<K, D>& kern)
         }, P);
         const scalar d[3] = {xb.x - xm.x, xb.y - xm.y, xb.z - xm.z};
         scalar out[4] = {0, 0, 0, 0};
-        const bool any = ms.extrapolate(d, out, nf);
+        const bool any = ms.extrapolate(d, out, nf, ob.firstOrder);
         scalar p;
         if (kb == inletKind)
         {
