@@ -214,6 +214,11 @@ int main(int argc, char** argv)
                     const auto& c = solver.boundaryCounters();
                     std::cout << "Open boundaries: inlet buffer " << s.nInletBuffer << "  outlet buffer "
                               << s.nOutletBuffer << "  next id " << solver.nextId() << "\n";
+                    if (s.nInletBackflow)
+                        warning(std::cout, msg() << s.nInletBackflow << " fluid particles have flowed back into an "
+                                "inlet's buffer (they overlap its particles): the pressure downstream of the inlet "
+                                "exceeds what the inflow can carry. Check the outlet pressure, the inlet velocity "
+                                "and its ramp");
                     for (std::size_t b = 0; b < model.openBoundaries.size(); ++b)
                     {
                         const auto& ob = model.openBoundaries[b];

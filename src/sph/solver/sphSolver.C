@@ -848,6 +848,7 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
     const std::size_t n = P_.nOwned;
     const scalar tol = 1e-9*model_.dx;
     std::vector<std::uint32_t> crossed;
+    label backflow = 0;
     for (std::size_t i = 0; i < n; ++i)
     {
         if (remove[i]) continue;
@@ -862,8 +863,13 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
             for (std::size_t o = 0; o < obs.size(); ++o)
             {
                 const auto& ob = obs[o];
-                if (ob.isInlet()) continue;
                 const scalar s = ob.fp.s(r);
+                if (ob.isInlet())
+                {
+                    // backflow: fluid gone back into an inlet's buffer overlaps its particles
+                    if (s < 0 && s > -ob.depth && ob.fp.inside(r, tol)) ++backflow;
+                    continue;
+                }
                 if (s >= 0 && s < ob.depth && ob.fp.inside(r, tol))
                 {
                     P_.kind[i] = outletKind;
@@ -890,6 +896,7 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
             }
         }
     }
+    stats_.nInletBackflow = backflow;
     std::sort(crossed.begin(), crossed.end(), [&](std::uint32_t a, std::uint32_t b)
     { return P_.patch[a] != P_.patch[b] ? P_.patch[a] < P_.patch[b] : P_.id[a] < P_.id[b]; });
     for (std::uint32_t i : crossed)

@@ -41,6 +41,7 @@ struct stepStatistics
 {
     label nFluid = 0, nWall = 0, nGhost = 0;
     label nInletBuffer = 0, nOutletBuffer = 0;
+    label nInletBackflow = 0;       // fluid particles inside an inlet's buffer (flowing back)
     std::size_t nPairs = 0;
     label nInsideWalls = 0;         // fluid particles behind a wall surface after this step
     label nThroughWallLayer = 0;    // ... and past the first wall-particle layer (dx/2 deep)
