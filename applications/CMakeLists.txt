@@ -1,3 +1,5 @@
 add_subdirectory(solvers/sphFoam)
 add_subdirectory(utilities/sphFoamDictionary)
 add_subdirectory(utilities/sphSetParticles)
+add_subdirectory(utilities/sphDecomposePar)
+add_subdirectory(utilities/sphReconstructPar)

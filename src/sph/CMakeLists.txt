@@ -16,6 +16,8 @@ add_library(sphModels SHARED
     setup/latticeFill.C
     functionObjects/functionObject.C
     functionObjects/openBoundaryFlux.C
+    parallel/decomposition.C
+    parallel/timeSelection.C
 )
 target_include_directories(sphModels PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/kernels
@@ -30,5 +32,6 @@ target_include_directories(sphModels PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/timeIntegration
     ${CMAKE_CURRENT_SOURCE_DIR}/setup
     ${CMAKE_CURRENT_SOURCE_DIR}/functionObjects
+    ${CMAKE_CURRENT_SOURCE_DIR}/parallel
 )
 target_link_libraries(sphModels PUBLIC sphCore OpenMP::OpenMP_CXX PkgConfig::HDF5)

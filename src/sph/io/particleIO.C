@@ -264,6 +264,12 @@ void writeVTKHDF(const fs::path& file, particleFields& P, const particleFileMeta
         writeScalarAttr<std::int64_t>(g, "timeIndex", meta.timeIndex);
         writeScalarAttr<std::int64_t>(g, "nextId", meta.nextId >= 0 ? meta.nextId : idAfterLargest(P, P.nOwned));
         writeDoubleListAttr(g, "boundaryState", meta.boundaryState);
+        if (meta.processor >= 0)
+        {
+            writeScalarAttr<std::int32_t>(g, "processor", meta.processor);
+            writeScalarAttr<std::int32_t>(g, "nProcessors", meta.nProcessors);
+            writeDoubleListAttr(g, "subdomain", meta.subdomain);
+        }
     }
     H5Fflush(f, H5F_SCOPE_GLOBAL);
 }
@@ -433,6 +439,9 @@ void readParticleFile(const fs::path& file, particleFields& P, particleFileMeta&
     meta.nextId = H5Aexists(g, "nextId") > 0 ? label(readScalarAttr<std::int64_t>(g, "nextId", file))
                                               : idAfterLargest(P, P.size());
     meta.boundaryState = readDoubleListAttr(g, "boundaryState");
+    meta.processor = H5Aexists(g, "processor") > 0 ? readScalarAttr<std::int32_t>(g, "processor", file) : -1;
+    meta.nProcessors = H5Aexists(g, "nProcessors") > 0 ? readScalarAttr<std::int32_t>(g, "nProcessors", file) : 0;
+    meta.subdomain = readDoubleListAttr(g, "subdomain");
 }
 
 void writeTimeDirectory(const fs::path& caseDir, const std::string& timeName, particleFields& P,

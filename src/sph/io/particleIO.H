@@ -25,7 +25,8 @@ Description
     accelerations are those of the integrator, 0 for a set-up state), time, timeIndex
     and nextId (the next unique particle id: ids are never reused, also after the
     particle with the largest id is deleted; files without it: 1 + the largest id)
-    and boundaryState (doubles the open boundaries carry across a restart).
+    and boundaryState (doubles the open boundaries carry across a restart); a
+    processor file of a decomposed case also processor, nProcessors and subdomain.
 \*---------------------------------------------------------------------------*/
 #pragma once
 
@@ -56,6 +57,11 @@ struct particleFileMeta
     //- State of the open boundaries that a restart needs (the relaxed reference
     //  velocity of each characteristic outlet): /sph4foam attribute boundaryState
     std::vector<double> boundaryState;
+    //- A decomposed case's processor file (sphDecomposePar): this file's processor,
+    //  their number, and its subdomain box (min x y z, max x y z); processor -1:
+    //  a whole case. /sph4foam attributes processor, nProcessors, subdomain
+    int processor = -1, nProcessors = 0;
+    std::vector<double> subdomain;
 };
 
 //- Write particles [0, nOwned) to <dir>/particles.hdf (and .vtp if asked)

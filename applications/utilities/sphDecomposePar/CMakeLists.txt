@@ -1,0 +1,2 @@
+add_executable(sphDecomposePar sphDecomposePar.C)
+target_link_libraries(sphDecomposePar PRIVATE sphModels)

@@ -1,0 +1,2 @@
+add_executable(sphReconstructPar sphReconstructPar.C)
+target_link_libraries(sphReconstructPar PRIVATE sphModels)
