@@ -369,7 +369,8 @@ void sphSolver::evaluateT(const boundKernel<K, D>& kern)
         if (model_.surfaceTension.on) curvaturePass(kern);
     }
     wallPass(kern);
-    cells_.updateGhosts(P_.p, P_.uxp, P_.uyp, P_.uzp);
+    // the wall particles' density too: the HuAdams pressure term reads it from their images
+    cells_.updateGhosts(P_.p, P_.rhop, P_.uxp, P_.uyp, P_.uzp);
     forcePass(kern);
 }
 
