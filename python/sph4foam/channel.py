@@ -37,9 +37,10 @@ from pathlib import Path
 
 import numpy as np
 
+from .massflow import phase_rates, read_mass_flow
 from .particles import KIND_FLUID, read_particles, time_series
 
-__all__ = ["profile", "read_mass_flow", "mass_figures", "main"]
+__all__ = ["profile", "mass_figures", "main"]
 
 
 def profile(case_dir, x_probe: float, t0: float, t1: float, b: float, Ubar: float, y0: float = 0.0):
@@ -82,46 +83,17 @@ def exact(y, Ubar: float, b: float, y0: float = 0.0):
     return 1.5 * Ubar * (1 - (eta / b) ** 2)
 
 
-def read_mass_flow(case_dir, name: str = "massFlow"):
-    """Columns of every massFlow.dat of the function object, in time order (restarts joined)."""
-    base = Path(case_dir) / "postProcessing" / name
-    files = sorted(base.glob("*/massFlow.dat"), key=lambda p: float(p.parent.name))
-    if not files:
-        raise SystemExit(f"{base}: no massFlow.dat (is the openBoundaryFlux function object in controlDict?)")
-    header, rows = None, []
-    for f in files:
-        for line in f.read_text().splitlines():
-            if line.startswith("# Time"):
-                header = line[2:].split("\t")
-            elif line and not line.startswith("#"):
-                rows.append([float(v) for v in line.split("\t")])
-    data = np.array(rows)
-    data = data[np.argsort(data[:, 0], kind="stable")]
-    return {k: data[:, i] for i, k in enumerate(header)}
-
-
 def mass_figures(flow: dict, t0: float, t1: float, phase: str = "water") -> dict:
-    t = flow["Time"]
-    sel = (t > t0 + 1e-12) & (t <= t1 + 1e-12)
-    if not sel.any():
-        raise SystemExit(f"no massFlow rows in ({t0}, {t1}]")
-    dt = np.diff(np.concatenate([[t0], t[sel]]))
-    mean = lambda k: float(np.sum(flow[k][sel] * dt) / np.sum(dt))
-    ins = sum(mean(k) for k in flow if k.startswith("in_"))
-    outs = sum(mean(k) for k in flow if k.startswith("out_") and k.endswith("_" + phase))
-    prescribed = sum(mean(k) for k in flow if k.startswith("prescribed_"))
-    M = flow["M_" + phase]
+    """phase_rates of the single phase, with the mass drift of the domain and the count's mean and range."""
+    m = phase_rates(flow, phase, t0, t1)
+    sel = m.pop("sel")
+    t, M = flow["Time"], flow["M_" + phase]
     i0 = int(np.argmin(np.abs(t - t0)))
     i1 = np.flatnonzero(sel)[-1]
-    return {
-        "in": ins, "out": outs, "prescribed": prescribed,
-        "imbalance": abs(ins - outs) / ins,
-        "inflow": ins / prescribed - 1 if prescribed else float("nan"),
-        "drift": (M[i1] - M[i0]) / (ins * (t[i1] - t[i0])),
-        "balance": float(np.max(np.abs(flow["balance_" + phase])) / np.max(M)),
-        "N_mean": float(np.mean(flow["N_" + phase][sel])),
-        "N_range": float(np.ptp(flow["N_" + phase][sel])),
-    }
+    m["drift"] = (M[i1] - M[i0]) / (m["in"] * (t[i1] - t[i0]))
+    m["N_mean"] = float(np.mean(flow["N_" + phase][sel]))
+    m["N_range"] = float(np.ptp(flow["N_" + phase][sel]))
+    return m
 
 
 def cmd_compare(a) -> int:

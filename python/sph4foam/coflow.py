@@ -29,46 +29,19 @@ import sys
 
 import numpy as np
 
-from .channel import read_mass_flow
+from .massflow import inlet_phases, phase_rates, read_mass_flow
 from .particles import KIND_FLUID, read_particles, time_series
 
 __all__ = ["phase_figures", "sheet_thickness", "main"]
 
 
-def phase_figures(flow: dict, phase: str, t0: float, t1: float) -> dict:
-    t = flow["Time"]
-    sel = (t > t0 + 1e-12) & (t <= t1 + 1e-12)
-    if not sel.any():
-        raise SystemExit(f"no massFlow rows in ({t0}, {t1}]")
-    dt = np.diff(np.concatenate([[t0], t[sel]]))
-    mean = lambda k: float(np.sum(flow[k][sel] * dt) / np.sum(dt))
-    # inlets carry one phase each: their columns are in_<patch>; the phase comes from the header
-    ins = sum(mean(k) for k in flow if k.startswith("in_") and k[3:] in flow.get("_inlets_" + phase, []))
-    prescribed = sum(mean("prescribed_" + k[3:]) for k in flow
-                     if k.startswith("in_") and k[3:] in flow.get("_inlets_" + phase, []))
-    outs = sum(mean(k) for k in flow if k.startswith("out_") and k.endswith("_" + phase))
-    N = flow["N_" + phase][sel]
-    return {
-        "in": ins, "out": outs, "prescribed": prescribed,
-        "imbalance": abs(ins - outs) / ins if ins else float("nan"),
-        "inflow": ins / prescribed - 1 if prescribed else float("nan"),
-        "count": float(np.max(np.abs(N - N.mean())) / N.mean()),
-        "N_mean": float(N.mean()),
-        "balance": float(np.max(np.abs(flow["balance_" + phase])) / np.max(flow["M_" + phase])),
-    }
-
-
-def inlet_phases(case_dir, name: str = "massFlow") -> dict[str, list[str]]:
-    """{phase: [inlet patch names]} from the '# patch <name> inlet, phase <phase>' header lines."""
-    from pathlib import Path
-    files = sorted((Path(case_dir) / "postProcessing" / name).glob("*/massFlow.dat"))
-    out: dict[str, list[str]] = {}
-    for line in files[0].read_text().splitlines():
-        if line.startswith("# patch ") and " inlet, phase " in line:
-            patch = line.split()[2]
-            phase = line.split(" inlet, phase ")[1].split(",")[0].strip()
-            out.setdefault(phase, []).append(patch)
-    return out
+def phase_figures(flow: dict, phase: str, t0: float, t1: float, inlets: list[str]) -> dict:
+    """phase_rates of one phase (through its inlets), with the count's largest deviation from its mean."""
+    f = phase_rates(flow, phase, t0, t1, inlets)
+    N = flow["N_" + phase][f.pop("sel")]
+    f["count"] = float(np.max(np.abs(N - N.mean())) / N.mean())
+    f["N_mean"] = float(N.mean())
+    return f
 
 
 def sheet_thickness(case_dir, x_mid: float, t0: float, t1: float, liquid: int = 0):
@@ -88,14 +61,12 @@ def sheet_thickness(case_dir, x_mid: float, t0: float, t1: float, liquid: int = 
 def cmd_compare(a) -> int:
     flow = read_mass_flow(a.case)
     inlets = inlet_phases(a.case)
-    for ph, patches in inlets.items():
-        flow["_inlets_" + ph] = patches
     phases = [k[2:] for k in flow if k.startswith("M_")]
     ok = True
     rows = []
     print(f"planarCoflowJet {a.case}: t in [{a.t0}, {a.t1}]")
     for ph in phases:
-        f = phase_figures(flow, ph, a.t0, a.t1)
+        f = phase_figures(flow, ph, a.t0, a.t1, inlets.get(ph, []))
         rows.append({"phase": ph, **f})
         print(f"  {ph:8s} in {f['in']:.6g}  out {f['out']:.6g}  prescribed {f['prescribed']:.6g}  imbalance "
               f"{f['imbalance']:.2e}  inflow {f['inflow']:+.2e}  N {f['N_mean']:.0f} (max dev {f['count']:.2e})  "

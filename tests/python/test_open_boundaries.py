@@ -14,7 +14,7 @@ import h5py
 import numpy as np
 import pytest
 
-from sph4foam.channel import read_mass_flow
+from sph4foam.massflow import read_mass_flow
 from sph4foam.particles import read_particles, time_series
 from sphcase import TUTORIALS, copy_case, run, write
 
