@@ -88,36 +88,55 @@ public:
 
     const std::vector<std::uint32_t>& ghostSource() const { return ghostSource_; }
 
-    //- fn(b, r2) for every particle b (owned and ghost, any kind) within R of the
-    //  point (x, y, z), in index order (the open boundaries' mirror points)
-    template<class Fn>
-    void forEachNear(scalar x, scalar y, scalar z, Fn&& fn, const particleFields& P) const
+    //- The rows of cells of the +-cellsPerSupport stencil around the cell of
+    //  (x, y, z), in row order: the index ranges [b0, b1) of the owned and of
+    //  the ghost particles in each row's cells (the one walk of the stencil, for
+    //  the neighbour lists and the point queries). Returns the number of rows.
+    struct rowRanges { std::uint32_t owned[2], ghost[2]; };
+    static constexpr int maxStencilRows = (2*cellsPerSupport + 1)*(2*cellsPerSupport + 1);
+    int stencilRows(scalar x, scalar y, scalar z, rowRanges (&rows)[maxStencilRows]) const
     {
         const int k = cellsPerSupport, zr = dim_ == 3 ? k : 0;
         const int cx = cellCoord(x, 0), cy = cellCoord(y, 1), cz = cellCoord(z, 2);
         const int x0 = std::max(cx - k, 0), x1 = std::min(cx + k, n_[0] - 1);
-        const scalar R2 = R_*R_;
-        for (int pass = 0; pass < 2; ++pass)
-            for (int dz = -zr; dz <= zr; ++dz)
+        int m = 0;
+        for (int dz = -zr; dz <= zr; ++dz)
+        {
+            const int iz = cz + dz;
+            if (iz < 0 || iz >= n_[2]) continue;
+            for (int dy = -k; dy <= k; ++dy)
             {
-                const int iz = cz + dz;
-                if (iz < 0 || iz >= n_[2]) continue;
-                for (int dy = -k; dy <= k; ++dy)
-                {
-                    const int iy = cy + dy;
-                    if (iy < 0 || iy >= n_[1]) continue;
-                    const std::int64_t row = std::int64_t(n_[0])*(iy + std::int64_t(n_[1])*iz);
-                    const std::uint32_t b0 = pass == 0 ? ownedStart_[row + x0] : std::uint32_t(nOwned_ + ghostStart_[row + x0]);
-                    const std::uint32_t b1 = pass == 0 ? ownedStart_[row + x1 + 1]
-                                                       : std::uint32_t(nOwned_ + ghostStart_[row + x1 + 1]);
-                    for (std::uint32_t b = b0; b < b1; ++b)
-                    {
-                        const scalar ddx = x - P.xp[b], ddy = y - P.yp[b], ddz = dim_ == 3 ? z - P.zp[b] : scalar(0);
-                        const scalar r2 = ddx*ddx + ddy*ddy + ddz*ddz;
-                        if (r2 < R2) fn(b, r2);
-                    }
-                }
+                const int iy = cy + dy;
+                if (iy < 0 || iy >= n_[1]) continue;
+                const std::int64_t row = std::int64_t(n_[0])*(iy + std::int64_t(n_[1])*iz);
+                rows[m++] = {{ownedStart_[row + x0], ownedStart_[row + x1 + 1]},
+                             {std::uint32_t(nOwned_ + ghostStart_[row + x0]),
+                              std::uint32_t(nOwned_ + ghostStart_[row + x1 + 1])}};
             }
+        }
+        return m;
+    }
+
+    //- fn(b, r2) for every particle b (owned and ghost, any kind) within R of the
+    //  point (x, y, z), the owned ones first, each in index order (the open
+    //  boundaries' mirror points)
+    template<class Fn>
+    void forEachNear(scalar x, scalar y, scalar z, Fn&& fn, const particleFields& P) const
+    {
+        const scalar R2 = R_*R_;
+        auto scan = [&](const std::uint32_t (&rg)[2])
+        {
+            for (std::uint32_t b = rg[0]; b < rg[1]; ++b)
+            {
+                const scalar ddx = x - P.xp[b], ddy = y - P.yp[b], ddz = dim_ == 3 ? z - P.zp[b] : scalar(0);
+                const scalar r2 = ddx*ddx + ddy*ddy + ddz*ddz;
+                if (r2 < R2) fn(b, r2);
+            }
+        };
+        rowRanges rows[maxStencilRows];
+        const int m = stencilRows(x, y, z, rows);
+        for (int r = 0; r < m; ++r) scan(rows[r].owned);
+        for (int r = 0; r < m; ++r) scan(rows[r].ghost);
     }
 
     //- Neighbour lists of the owned particles: start_[a] .. start_[a+1] into nbr_.

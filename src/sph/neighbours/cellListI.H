@@ -113,41 +113,27 @@ void cellList::buildNeighbourLists(const particleFields& P, Init&& init, Batch&&
         // candidates of one particle, fluid neighbours first: indices, squared distances
         std::vector<std::uint32_t> candF(256), candO(256);
         std::vector<scalar> r2F(256), r2O(256), rowR2(64);
-        const int k = cellsPerSupport, zr = dim_ == 3 ? k : 0;
         for (std::size_t a = lo; a < hi; ++a)
         {
             start_[a] = std::uint32_t(buf.size());   // local offset for now
             const scalar xa = xp[a], ya = yp[a], za = zp[a];
             const bool onlyFluid = kind[a] == wallKind;
-            const int cx = cellCoord(xa, 0), cy = cellCoord(ya, 1), cz = cellCoord(za, 2);
-            const int x0 = std::max(cx - k, 0), x1 = std::min(cx + k, n_[0] - 1);
             std::size_t nF = 0, nO = 0;
-            for (int dz = -zr; dz <= zr; ++dz)
-            {
-                const int iz = cz + dz;
-                if (iz < 0 || iz >= n_[2]) continue;
-                for (int dy = -k; dy <= k; ++dy)
+            rowRanges rows[maxStencilRows];
+            const int nRows = stencilRows(xa, ya, za, rows);
+            for (int r = 0; r < nRows; ++r)
+                for (const std::uint32_t* rg : {rows[r].owned, rows[r].ghost})
                 {
-                    const int iy = cy + dy;
-                    if (iy < 0 || iy >= n_[1]) continue;
-                    const std::int64_t row = std::int64_t(n_[0])*(iy + std::int64_t(n_[1])*iz);
-                    const std::uint32_t ranges[2][2] = {
-                        {ownedStart_[row + x0], ownedStart_[row + x1 + 1]},
-                        {std::uint32_t(n + ghostStart_[row + x0]), std::uint32_t(n + ghostStart_[row + x1 + 1])}};
-                    for (const auto& rg : ranges)
-                    {
-                        const std::uint32_t b0 = rg[0], len = rg[1] - rg[0];
-                        if (len == 0) continue;
-                        // a wall keeps fluid neighbours only: skip ranges without fluid
-                        if (onlyFluid && fluidPrefix_[rg[1]] == fluidPrefix_[b0]) continue;
-                        if (rowR2.size() < len) rowR2.resize(2*len);
-                        if (candF.size() < nF + len) { candF.resize(2*(nF + len)); r2F.resize(2*(nF + len)); }
-                        if (candO.size() < nO + len) { candO.resize(2*(nO + len)); r2O.resize(2*(nO + len)); }
-                        compactRange(xa, ya, za, std::uint32_t(a), b0, len, xp, yp, zp, kind, R2, onlyFluid,
-                                     rowR2.data(), candF.data(), r2F.data(), nF, candO.data(), r2O.data(), nO);
-                    }
+                    const std::uint32_t b0 = rg[0], len = rg[1] - rg[0];
+                    if (len == 0) continue;
+                    // a wall keeps fluid neighbours only: skip ranges without fluid
+                    if (onlyFluid && fluidPrefix_[rg[1]] == fluidPrefix_[b0]) continue;
+                    if (rowR2.size() < len) rowR2.resize(2*len);
+                    if (candF.size() < nF + len) { candF.resize(2*(nF + len)); r2F.resize(2*(nF + len)); }
+                    if (candO.size() < nO + len) { candO.resize(2*(nO + len)); r2O.resize(2*(nO + len)); }
+                    compactRange(xa, ya, za, std::uint32_t(a), b0, len, xp, yp, zp, kind, R2, onlyFluid,
+                                 rowR2.data(), candF.data(), r2F.data(), nF, candO.data(), r2O.data(), nO);
                 }
-            }
             const std::size_t mF = nF, mO = nO;
             const std::size_t off = buf.size();
             buf.resize(off + mF + mO);
