@@ -78,21 +78,7 @@ int main(int argc, char** argv)
             {
                 // the first time's boxes: a particle's processor from its position
                 proc.assign(P.size(), 0);
-                for (std::size_t i = 0; i < P.size(); ++i)
-                {
-                    const Vec3 r(P.x[i], P.y[i], P.z[i]);
-                    int best = 0;
-                    for (int p = 0; p < dec.nProcs(); ++p)
-                    {
-                        const auto& b = dec.boxes()[p];
-                        bool in = true;
-                        for (int d = 0; d < model.dim; ++d)
-                            in = in && (r[d] >= b.min[d] || b.min[d] <= model.domain.min[d])
-                                    && (r[d] < b.max[d] || b.max[d] >= model.domain.max[d]);
-                        if (in) { best = p; break; }
-                    }
-                    proc[i] = best;
-                }
+                for (std::size_t i = 0; i < P.size(); ++i) proc[i] = dec.processorOf(Vec3(P.x[i], P.y[i], P.z[i]));
             }
             std::vector<std::vector<std::uint32_t>> members(dec.nProcs());
             for (std::size_t i = 0; i < P.size(); ++i) members[proc[i]].push_back(std::uint32_t(i));
@@ -109,12 +95,6 @@ int main(int argc, char** argv)
                 m.nProcessors = dec.nProcs();
                 const auto& b = dec.boxes()[p];
                 m.subdomain = {b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z};
-                if (m.nextId < 0)
-                {
-                    label next = 0;
-                    for (std::size_t i = 0; i < P.size(); ++i) next = std::max<label>(next, P.id[i] + 1);
-                    m.nextId = next;
-                }
                 const fs::path pdir = caseDir / ("processor" + std::to_string(p));
                 fs::create_directories(pdir);
                 writeTimeDirectory(pdir, name, Q, m, true, false);
@@ -125,7 +105,7 @@ int main(int argc, char** argv)
                 {
                     const auto k = particleKind(Q.kind[i]);
                     if (k == particleKind::fluid) ++nF; else if (k == particleKind::wall) ++nW; else ++nB;
-                    w += k == particleKind::wall ? 0.25 : 1.0;
+                    w += decomposition::weight(Q.kind[i]);
                 }
                 maxW = std::max(maxW, w);
                 sumW += w;

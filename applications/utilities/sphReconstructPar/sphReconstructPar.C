@@ -26,22 +26,6 @@ Description
 using namespace sph;
 namespace fs = std::filesystem;
 
-namespace
-{
-void append(particleFields& all, particleFields& part)
-{
-    const std::size_t n0 = all.size(), n = part.size();
-    all.resize(n0 + n);
-    std::copy(part.id.begin(), part.id.end(), all.id.begin() + long(n0));
-    auto ai = all.intFields();
-    auto pi = part.intFields();
-    for (std::size_t f = 0; f < ai.size(); ++f) std::copy(pi[f].data->begin(), pi[f].data->end(), ai[f].data->begin() + long(n0));
-    auto as = all.scalarFields();
-    auto ps = part.scalarFields();
-    for (std::size_t f = 0; f < as.size(); ++f) std::copy(ps[f].data->begin(), ps[f].data->end(), as[f].data->begin() + long(n0));
-}
-}
-
 int main(int argc, char** argv)
 {
     argList args(argc, argv, "sphReconstructPar", "Merge the processor directories of a case back into it");
@@ -88,7 +72,7 @@ int main(int argc, char** argv)
                     meta.nextId = std::max(meta.nextId, m.nextId);
                     meta.evaluated = meta.evaluated && m.evaluated;
                 }
-                append(all, part);
+                all.append(part);
             }
             std::vector<std::uint32_t> order(all.size());
             std::iota(order.begin(), order.end(), 0u);

@@ -40,29 +40,25 @@ std::vector<openBoundaryPatch> readOpenBoundaries(const dictionary& setup, const
                                  p.isInlet() ? "zerothOrder" : "firstOrder") == "firstOrder";
         p.fp = patchFootprint::read(d.subDict("geometry"), model.dim);
 
-        // layers: auto or an integer >= the support
-        p.layers = autoLayers;
-        if (const entry* e = d.findEntry("layers"))
-        {
-            const auto& tk = e->tokens();
-            if (!(tk.size() == 1 && tk[0].type == token::Type::word && tk[0].text == "auto"))
-            {
-                p.layers = d.get<int>("layers");
-                if (p.layers < supportLayers)
-                    fatalIOError(msg() << "layers " << p.layers << " is fewer than the " << supportLayers
-                                 << " lattice layers of the kernel support (R = " << model.R << ", dx = " << model.dx
-                                 << "): the fluid at the marker would see a truncated kernel. Use 'layers auto' or at "
-                                 "least " << supportLayers, d.location("layers"), d.scopedKey("layers"));
-            }
-        }
-        p.depth = p.layers*model.dx;
-
         auto isWord = [&](const word& key, const word& w)
         {
             const entry* e = d.findEntry(key);
             return e && !e->isDict() && e->tokens().size() == 1 && e->tokens()[0].type == token::Type::word
                 && e->tokens()[0].text == w;
         };
+        // layers: auto or an integer >= the support
+        p.layers = autoLayers;
+        if (d.found("layers") && !isWord("layers", "auto"))
+        {
+            p.layers = d.get<int>("layers");
+            if (p.layers < supportLayers)
+                fatalIOError(msg() << "layers " << p.layers << " is fewer than the " << supportLayers
+                             << " lattice layers of the kernel support (R = " << model.R << ", dx = " << model.dx
+                             << "): the fluid at the marker would see a truncated kernel. Use 'layers auto' or at "
+                             "least " << supportLayers, d.location("layers"), d.scopedKey("layers"));
+        }
+        p.depth = p.layers*model.dx;
+
         if (p.isInlet())
         {
             p.phase = model.phaseIndex(d.getWord("phase", phaseNames));

@@ -12,8 +12,6 @@ namespace sph
 namespace
 {
 
-scalar weightOf(std::int32_t kind) { return kind == std::int32_t(particleKind::wall) ? 0.25 : 1.0; }
-
 //- Cuts along direction d splitting the subset at the cumulative-weight fractions
 //  'fractions' (increasing, in (0, 1)); each cut midway between two distinct
 //  coordinates, at the boundary whose weight is nearest the target
@@ -25,7 +23,7 @@ std::vector<scalar> cutsAt(const particleFields& P, std::vector<std::uint32_t>& 
     const std::size_t n = subset.size();
     std::vector<scalar> cum(n);
     scalar W = 0;
-    for (std::size_t k = 0; k < n; ++k) { W += weightOf(P.kind[subset[k]]); cum[k] = W; }
+    for (std::size_t k = 0; k < n; ++k) { W += decomposition::weight(P.kind[subset[k]]); cum[k] = W; }
     std::vector<scalar> cuts;
     for (scalar f : fractions)
     {
@@ -112,6 +110,19 @@ decomposition decomposition::read(const dictionary& d, int dim, const Vec3& doma
         }
     }
     return dec;
+}
+
+int decomposition::processorOf(const Vec3& r) const
+{
+    for (int p = 0; p < int(boxes_.size()); ++p)
+    {
+        const auto& b = boxes_[p];
+        bool in = true;
+        for (int d = 0; d < dim_ && in; ++d)
+            in = (r[d] >= b.min[d] || b.min[d] <= domainMin_[d]) && (r[d] < b.max[d] || b.max[d] >= domainMax_[d]);
+        if (in) return p;
+    }
+    return 0;
 }
 
 std::vector<int> decomposition::decompose(const particleFields& P)

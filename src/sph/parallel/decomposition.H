@@ -66,6 +66,13 @@ public:
     //- Subdomain of each processor (after decompose)
     const std::vector<subdomainBox>& boxes() const { return boxes_; }
 
+    //- The processor whose box holds r (after decompose; the outer boxes reach
+    //  past the domain box, so every point has one)
+    int processorOf(const Vec3& r) const;
+
+    //- A particle's weight in the balance: 1, a wall particle 1/4
+    static scalar weight(std::int32_t kind) { return kind == std::int32_t(particleKind::wall) ? 0.25 : 1.0; }
+
 private:
     int nProcs_ = 1, dim_ = 3;
     word method_ = "simple";

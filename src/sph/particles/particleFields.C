@@ -62,6 +62,19 @@ std::size_t particleFields::appendCopy(std::size_t i)
     return id.size() - 1;
 }
 
+void particleFields::append(particleFields& other)
+{
+    id.insert(id.end(), other.id.begin(), other.id.end());
+    auto mine = intFields();
+    auto theirs = other.intFields();
+    for (std::size_t f = 0; f < mine.size(); ++f)
+        mine[f].data->insert(mine[f].data->end(), theirs[f].data->begin(), theirs[f].data->end());
+    auto mineS = scalarFields();
+    auto theirsS = other.scalarFields();
+    for (std::size_t f = 0; f < mineS.size(); ++f)
+        mineS[f].data->insert(mineS[f].data->end(), theirsS[f].data->begin(), theirsS[f].data->end());
+}
+
 std::size_t particleFields::bytesPerParticle()
 {
     return sizeof(label) + intFields().size()*sizeof(std::int32_t) + scalarFields().size()*sizeof(scalar);

@@ -69,6 +69,9 @@ public:
     //- Append a copy of particle i (for ghosts); returns the new index
     std::size_t appendCopy(std::size_t i);
 
+    //- Append all of other's particles (every registered field)
+    void append(particleFields& other);
+
     //- Drop ghosts
     void truncateToOwned() { resize(nOwned); }
 

@@ -148,17 +148,18 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
                 // open-boundary buffers: an inlet's own phase; an outlet takes the
                 // fluid that fills it
                 int inletBuffer = -1, outletBuffer = -1;
-                for (std::size_t o = 0; o < model.openBoundaries.size(); ++o)
+                bool pastOutlet = false;    // past an outlet's buffer, across its footprint: left empty
+                for (std::size_t o = 0; o < model.openBoundaries.size() && inletBuffer < 0 && outletBuffer < 0
+                                        && !pastOutlet; ++o)
                 {
                     const auto& ob = model.openBoundaries[o];
                     const scalar sn = ob.fp.s(r);
                     if (!ob.fp.inside(r)) continue;
-                    if (ob.isInlet() && sn < 0 && sn >= -ob.depth) { inletBuffer = int(o); break; }
-                    if (!ob.isInlet() && sn >= 0 && sn < ob.depth) { outletBuffer = int(o); break; }
-                    // past an outlet's buffer, across its footprint: left empty (it would flow out of the domain)
-                    if (!ob.isInlet() && sn >= ob.depth) { outletBuffer = -2; break; }
+                    if (ob.isInlet()) { if (sn < 0 && sn >= -ob.depth) inletBuffer = int(o); }
+                    else if (sn >= ob.depth) pastOutlet = true;
+                    else if (sn >= 0) outletBuffer = int(o);
                 }
-                if (outletBuffer == -2) continue;
+                if (pastOutlet) continue;
                 const int patchOffset = int(model.walls.size());
                 if (inletBuffer >= 0)
                 {

@@ -350,8 +350,10 @@ void sphSolver::evaluate()
 }
 
 template<class K, int D>
-void sphSolver::evaluateT(const boundKernel<K, D>& kern)
+void sphSolver::densityStage(const boundKernel<K, D>& kern)
 {
+    // cell sort, periodic ghosts, neighbour lists with the density, and the
+    // open-boundary buffers' state: what both the evaluation and the output need
     cells_.sortOwned(P_);
     stats_.nGhost = label(cells_.makePeriodicGhosts(P_));
     buildListsAndDensity(kern);
@@ -362,6 +364,12 @@ void sphSolver::evaluateT(const boundKernel<K, D>& kern)
         bufferPass(kern);
         cells_.updateGhosts(P_.rhop, P_.V, P_.p, P_.uxp, P_.uyp, P_.uzp);
     }
+}
+
+template<class K, int D>
+void sphSolver::evaluateT(const boundKernel<K, D>& kern)
+{
+    densityStage(kern);
     if (model_.surfaceTension.on || model_.interfaceBlending)
     {
         interfacePass(kern);
@@ -1022,15 +1030,7 @@ void sphSolver::updateOutputFields()
     stageTime_ = time_;
     dispatch([&](auto kern)
     {
-        cells_.sortOwned(P_);
-        cells_.makePeriodicGhosts(P_);
-        buildListsAndDensity(kern);
-        cells_.updateGhosts(P_.rhop, P_.V, P_.p, P_.uxp, P_.uyp, P_.uzp);
-        if (hasBuffers_)
-        {
-            bufferPass(kern);
-            cells_.updateGhosts(P_.rhop, P_.V, P_.p, P_.uxp, P_.uyp, P_.uzp);
-        }
+        densityStage(kern);
         wallPass(kern);
     });
     if (model_.density == densityMode::summation)

@@ -149,6 +149,7 @@ private:
     void correct(scalar dt);
     void evaluate();                               // at the predicted state
     template<class K, int D> void evaluateT(const boundKernel<K, D>& kern);
+    template<class K, int D> void densityStage(const boundKernel<K, D>& kern);   // sort .. buffers
 
     //- Call fn(boundKernel<K, D>) for the case's kernel and dimension: the one
     //  place where run-time selection meets the templated pair loops
