@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .massflow import phase_rates, read_mass_flow
+from .massflow import mass_failures, phase_rates, read_mass_flow
 from .particles import KIND_FLUID, read_particles, time_series
 
 __all__ = ["profile", "mass_figures", "main"]
@@ -136,14 +136,9 @@ def cmd_compare(a) -> int:
     if a.tolerance_profile is not None and not e <= a.tolerance_profile:
         print(f"FAILED: profile error {e:.4f} > {a.tolerance_profile}")
         ok = False
-    if a.tolerance_mass is not None:
-        for k in ("imbalance", "inflow"):
-            if not abs(m[k]) <= a.tolerance_mass:
-                print(f"FAILED: mass {k} {m[k]:.2e} > {a.tolerance_mass}")
-                ok = False
-        if not m["balance"] <= 1e-9:
-            print(f"FAILED: bookkeeping balance {m['balance']:.1e}: a particle was created or lost uncounted")
-            ok = False
+    for line in mass_failures(m, a.tolerance_mass):
+        print(line)
+        ok = False
     if ok and (a.tolerance_profile is not None or a.tolerance_mass is not None):
         print("PASSED")
     return 0 if ok else 1

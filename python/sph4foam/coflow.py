@@ -29,7 +29,7 @@ import sys
 
 import numpy as np
 
-from .massflow import inlet_phases, phase_rates, read_mass_flow
+from .massflow import inlet_phases, mass_failures, phase_rates, read_mass_flow
 from .particles import KIND_FLUID, read_particles, time_series
 
 __all__ = ["phase_figures", "sheet_thickness", "main"]
@@ -71,14 +71,11 @@ def cmd_compare(a) -> int:
         print(f"  {ph:8s} in {f['in']:.6g}  out {f['out']:.6g}  prescribed {f['prescribed']:.6g}  imbalance "
               f"{f['imbalance']:.2e}  inflow {f['inflow']:+.2e}  N {f['N_mean']:.0f} (max dev {f['count']:.2e})  "
               f"bookkeeping {f['balance']:.1e}")
-        if a.tolerance_mass is not None and not (f["imbalance"] <= a.tolerance_mass and abs(f["inflow"]) <= a.tolerance_mass):
-            print(f"FAILED: {ph} mass imbalance/inflow above {a.tolerance_mass}")
+        for line in mass_failures(f, a.tolerance_mass, f"{ph} "):
+            print(line)
             ok = False
         if a.tolerance_count is not None and not f["count"] <= a.tolerance_count:
             print(f"FAILED: {ph} particle count varies by {f['count']:.2e} > {a.tolerance_count}")
-            ok = False
-        if not f["balance"] <= 1e-9:
-            print(f"FAILED: {ph} bookkeeping balance {f['balance']:.1e}")
             ok = False
     t, h = sheet_thickness(a.case, a.x_mid, a.t0, a.t1)
     if len(h):

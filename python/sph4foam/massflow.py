@@ -9,6 +9,8 @@ phase_rates      over the rows in (t0, t1], the time means of one phase's rates:
                      imbalance = |in - out| / in,  inflow = in / prescribed - 1
                      balance   = max |balance_<phase>| / max M_<phase> (the bookkeeping, round-off)
                  and the selected rows (sel) for further figures
+mass_failures    the messages of what phase_rates' figures fail: imbalance or inflow above a
+                 tolerance (None: not checked), the bookkeeping above 1e-9 (always)
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["read_mass_flow", "inlet_phases", "phase_rates"]
+__all__ = ["read_mass_flow", "inlet_phases", "phase_rates", "mass_failures"]
 
 
 def _files(case_dir, name: str) -> list[Path]:
@@ -73,3 +75,15 @@ def phase_rates(flow: dict, phase: str, t0: float, t1: float, inlets: list[str] 
         "balance": float(np.max(np.abs(flow["balance_" + phase])) / np.max(flow["M_" + phase])),
         "sel": sel,
     }
+
+
+def mass_failures(m: dict, tolerance: float | None, label: str = "") -> list[str]:
+    """What of phase_rates' figures m fails (see the module docstring); [] when all hold."""
+    out = []
+    if tolerance is not None:
+        for k in ("imbalance", "inflow"):
+            if not abs(m[k]) <= tolerance:
+                out.append(f"FAILED: {label}mass {k} {m[k]:.2e} > {tolerance}")
+    if not m["balance"] <= 1e-9:
+        out.append(f"FAILED: {label}bookkeeping balance {m['balance']:.1e}: a particle was created or lost uncounted")
+    return out
