@@ -9,6 +9,7 @@ add_library(sphModels SHARED
     boundaries/openBoundary.C
     particles/particleFields.C
     neighbours/cellList.C
+    neighbours/cellListHalo.C
     solver/sphModel.C
     solver/sphSolver.C
     io/particleIO.C
@@ -18,6 +19,7 @@ add_library(sphModels SHARED
     functionObjects/openBoundaryFlux.C
     parallel/decomposition.C
     parallel/timeSelection.C
+    parallel/Pstream.C
 )
 target_include_directories(sphModels PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/kernels
@@ -34,4 +36,4 @@ target_include_directories(sphModels PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/functionObjects
     ${CMAKE_CURRENT_SOURCE_DIR}/parallel
 )
-target_link_libraries(sphModels PUBLIC sphCore OpenMP::OpenMP_CXX PkgConfig::HDF5)
+target_link_libraries(sphModels PUBLIC sphCore OpenMP::OpenMP_CXX PkgConfig::HDF5 MPI::MPI_CXX)

@@ -13,6 +13,9 @@ Description
     particles, then runs the time loop; physics is in src/sph.
 \*---------------------------------------------------------------------------*/
 #include "argList.H"
+#include "decomposition.H"
+#include "dictionary.H"
+#include "Pstream.H"
 #include "error.H"
 #include "functionObject.H"
 #include "particleIO.H"
@@ -26,6 +29,8 @@ Description
 #include <iomanip>
 #include <iostream>
 #include <omp.h>
+#include <streambuf>
+#include <thread>
 
 using namespace sph;
 namespace fs = std::filesystem;
@@ -82,10 +87,100 @@ void matchNames(particleFileMeta& meta, particleFields& P, const sphModel& model
     meta.patches = model.patchNames();
 }
 
+//- Where the output of ranks other than the master goes
+struct nullBuffer : std::streambuf { int overflow(int c) override { return c; } };
+
+//- Every rank's owned particles, on the master (in rank order); empty elsewhere
+void gatherParticles(particleFields& P, particleFields& all)
+{
+    std::vector<char> buf;
+    const Vec3 zero(0, 0, 0);
+    for (std::size_t i = 0; i < P.nOwned; ++i) P.pack(i, zero, buf);
+    const std::vector<char> g = Pstream::gatherBytes(buf);
+    all.resize(0);
+    if (Pstream::master()) all.unpackAppend(g);
+    all.nOwned = all.size();
+}
+
+//- Load balancing entries of system/decomposeParDict
+struct balanceControls
+{
+    bool enabled = true;
+    scalar maxImbalance = 1.1;
+    label minInterval = 100;
+};
+
+//- A decomposition of the case and its dictionary, in a parallel run
+struct parallelSetup
+{
+    dictionary dict;
+    fs::path file;
+    decomposition dec;
+    balanceControls balance;
+};
+
+parallelSetup readParallelSetup(const fs::path& caseDir, const sphModel& model)
+{
+    parallelSetup ps;
+    ps.file = caseDir / "system" / "decomposeParDict";
+    if (!fs::exists(ps.file))
+        fatalError("-parallel needs " + ps.file.string() + " (numberOfSubdomains, method): copy one from "
+                   "tutorials/damBreak/freeSurfaceParallel/system", "sphFoam");
+    ps.dict = dictionary::read(ps.file);
+    ps.dec = decomposition::read(ps.dict, model.dim, model.domain.min, model.domain.max);
+    if (ps.dec.nProcs() != Pstream::nProcs())
+        fatalIOError(msg() << "numberOfSubdomains " << ps.dec.nProcs() << " differs from the " << Pstream::nProcs()
+                     << " MPI ranks of this run: run mpirun -np " << ps.dec.nProcs() << ", or set numberOfSubdomains "
+                     << Pstream::nProcs(), ps.dict.location("numberOfSubdomains"), ps.dict.scopedKey("numberOfSubdomains"));
+    if (const dictionary* lb = ps.dict.findDict("loadBalancing"))
+    {
+        lb->checkKeys({"enabled", "maxImbalance", "minInterval"});
+        if (lb->found("enabled")) ps.balance.enabled = readSwitch(valueString(lb->lookupEntry("enabled")));
+        ps.balance.maxImbalance = lb->getOrDefault<scalar>("maxImbalance", 1.1);
+        ps.balance.minInterval = lb->getOrDefault<label>("minInterval", 100);
+        if (!(ps.balance.maxImbalance >= 1))
+            fatalIOError("maxImbalance is max/mean of the ranks' particle weight: give a value >= 1 (e.g. 1.1)",
+                         lb->location("maxImbalance"), lb->scopedKey("maxImbalance"));
+        if (ps.balance.minInterval < 1)
+            fatalIOError("minInterval counts time steps between rebalances: give a positive number",
+                         lb->location("minInterval"), lb->scopedKey("minInterval"));
+    }
+    return ps;
+}
+
+//- Decompose particles held by all ranks alike (every rank computes the same
+//  cuts from the same set) and keep this rank's; the boxes of every rank
+void keepMine(parallelSetup& ps, particleFields& all, particleFields& P,
+              std::vector<Vec3>& boxMin, std::vector<Vec3>& boxMax)
+{
+    all.nOwned = all.size();
+    const std::vector<int> proc = ps.dec.decompose(all);
+    std::vector<std::uint32_t> mine;
+    for (std::size_t i = 0; i < all.size(); ++i) if (proc[i] == Pstream::myProcNo()) mine.push_back(std::uint32_t(i));
+    all.permute(mine);
+    all.resize(mine.size());
+    P = std::move(all);
+    P.nOwned = P.size();
+    boxMin.clear(); boxMax.clear();
+    for (const auto& b : ps.dec.boxes()) { boxMin.push_back(b.min); boxMax.push_back(b.max); }
+}
+
+//- The particles' weights (fluid and buffers 1, walls 1/4) of this rank
+scalar rankWeight(const particleFields& P)
+{
+    scalar w = 0;
+    for (std::size_t i = 0; i < P.nOwned; ++i) w += decomposition::weight(P.kind[i]);
+    return w;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
 {
+    for (int i = 1; i < argc; ++i)
+        if (std::string(argv[i]) == "-parallel") { Pstream::init(argc, argv); break; }
+    nullBuffer nullBuf;
+    if (!Pstream::master()) std::cout.rdbuf(&nullBuf);
     argList args(argc, argv, "sphFoam", "Weakly-compressible multiphase SPH solver for liquid atomization");
     args.addBoolOption("postProcess", "Execute function objects on the written times and exit");
     args.parse();
@@ -97,12 +192,16 @@ int main(int argc, char** argv)
     try
     {
         const fs::path& caseDir = args.casePath();
-        if (args.parallel())
-            fatalError("-parallel: this build runs in serial (the MPI engine is not part of it yet); "
-                       "run without -parallel", "sphFoam");
         runTime rt(caseDir);
         const sphModel model = sphModel::read(caseDir);
-        std::cout << "Threads: " << omp_get_max_threads() << " (OMP_NUM_THREADS)\n\n";
+        std::cout << "Threads: " << omp_get_max_threads() << " (OMP_NUM_THREADS)\n";
+        if (Pstream::parRun()) std::cout << "Ranks: " << Pstream::nProcs() << " (MPI) x threads " << omp_get_max_threads() << "\n";
+        std::cout << "\n";
+        if (args.parallel() && args.found("postProcess"))
+            fatalError("-postProcess runs in serial on the written (whole) times: run it without -parallel and mpirun",
+                       "sphFoam");
+        parallelSetup ps;
+        if (Pstream::parRun()) ps = readParallelSetup(caseDir, model);
         model.report(std::cout);
 
         functionObjectList functions(rt.controlDict());
@@ -130,21 +229,71 @@ int main(int argc, char** argv)
             return 0;
         }
 
-        if (const int n = removeIncompleteWrites(caseDir))
-            warning(std::cout, msg() << "removed or restored " << n
-                    << " leftover(s) of an interrupted write (hidden .<time>.tmp/.old directories)");
-        const auto times = listTimes(caseDir);
+        if (Pstream::master())
+            if (const int n = removeIncompleteWrites(caseDir))
+                warning(std::cout, msg() << "removed or restored " << n
+                        << " leftover(s) of an interrupted write (hidden .<time>.tmp/.old directories)");
+        Pstream::barrier();
+        auto times = listTimes(caseDir);
+        // a decomposed case (sphDecomposePar): its processor directories' times too
+        const fs::path proc0 = caseDir / "processor0";
+        if (Pstream::parRun() && fs::is_directory(proc0))
+        {
+            for (const auto& t : listTimes(proc0))
+                if (std::none_of(times.begin(), times.end(), [&](const auto& u) { return u.second == t.second; }))
+                    times.push_back(t);
+            std::sort(times.begin(), times.end());
+        }
         const std::string startName = rt.selectStartTime(times);
-        const fs::path file = caseDir / startName / "particles.hdf";
         particleFields P;
         particleFileMeta meta;
-        readParticleFile(file, P, meta);
-        matchNames(meta, P, model, file);
+        std::vector<Vec3> boxMin, boxMax;
+        label nTotal = 0;
+        const fs::path procFile = caseDir / ("processor" + std::to_string(Pstream::myProcNo())) / startName / "particles.hdf";
+        const bool fromProcessors = Pstream::parRun()
+            && Pstream::reduceMin(fs::exists(procFile) ? 1.0 : 0.0) > 0;
+        if (fromProcessors)
+        {
+            // each rank reads its processor file and takes its subdomain
+            readParticleFile(procFile, P, meta);
+            matchNames(meta, P, model, procFile);
+            if (meta.nProcessors != Pstream::nProcs() || meta.subdomain.size() != 6)
+                fatalError(msg() << procFile << " belongs to a decomposition into " << meta.nProcessors
+                           << " processors, not " << Pstream::nProcs() << ": re-run sphDecomposePar -force with "
+                           "numberOfSubdomains " << Pstream::nProcs() << ", run sphReconstructPar, or use mpirun -np "
+                           << meta.nProcessors, "sphFoam");
+            const std::vector<double> all = Pstream::allGather(meta.subdomain);
+            for (std::size_t r = 0; r + 5 < all.size(); r += 6)
+            {
+                boxMin.push_back(Vec3(all[r], all[r + 1], all[r + 2]));
+                boxMax.push_back(Vec3(all[r + 3], all[r + 4], all[r + 5]));
+            }
+            P.nOwned = P.size();
+            meta.nextId = label(Pstream::reduceMax(double(meta.nextId)));
+            nTotal = label(Pstream::reduceSum((long long)P.size()));
+            std::cout << "Starting from the processor directories' time " << startName << " (sphDecomposePar)\n";
+        }
+        else
+        {
+            const fs::path file = caseDir / startName / "particles.hdf";
+            particleFields all;
+            readParticleFile(file, all, meta);
+            matchNames(meta, all, model, file);
+            nTotal = label(all.size());
+            if (Pstream::parRun())
+            {
+                keepMine(ps, all, P, boxMin, boxMax);
+                std::cout << "Decomposed " << nTotal << " particles into " << Pstream::nProcs() << " subdomains ("
+                          << ps.dec.method() << ", " << ps.file.string() << ")\n";
+            }
+            else P = std::move(all);
+        }
         rt.setTime(meta.time, meta.timeIndex);
         std::cout << "Starting from time " << startName << " (time index " << meta.timeIndex << ", "
-                  << P.size() << " particles)\n\n";
+                  << nTotal << " particles)\n\n";
 
         sphSolver solver(model, P);
+        if (Pstream::parRun()) solver.setDecomposition(boxMin, boxMax);
         solver.setTime(meta.time);
         if (meta.nextId >= 0) solver.setNextId(meta.nextId);
         solver.setBoundaryState(meta.boundaryState);
@@ -157,7 +306,8 @@ int main(int argc, char** argv)
         std::vector<double> boundaryState = solver.boundaryState();
         auto state = [&]() { return runState{caseDir, model, P, rt.value(), rt.timeIndex(), boundaryState}; };
         functions.start(state());
-        std::cout << "Memory: " << solver.bytesPerParticle() << " bytes per particle\n\n";
+        std::cout << "Memory: " << solver.bytesPerParticle() << " bytes per particle" << (Pstream::parRun() ? " (master rank)" : "")
+                  << "\n\n";
         std::cout << "Starting time loop\n\n";
 
         const scalar tStart = rt.value();
@@ -167,6 +317,11 @@ int main(int argc, char** argv)
         std::string limiter;
         scalar dtLast = 0, dtReference = 0;
         std::string lastWrite = startName;
+        label lastBalance = 0, nBalances = 0;
+        double commAtLog = 0, wallAtLog = 0;
+        long long bytesAtLog = 0;
+        label stepsAtLog = 0;
+        Pstream::resetCounters();
         while (rt.running())
         {
             const scalar dtStable = solver.stableDeltaT(limiter);
@@ -183,6 +338,58 @@ int main(int argc, char** argv)
             dtLast = dt;
             ++steps;
             particleSteps += double(solver.stats().nFluid);
+
+            // dynamic load balancing: the ranks' particle weight, max/mean
+            if (Pstream::parRun() && ps.balance.enabled && steps - lastBalance >= ps.balance.minInterval)
+            {
+                const scalar w = rankWeight(P);
+                const scalar wMax = Pstream::reduceMax(w), wSum = Pstream::reduceSumLog(w);
+                const scalar imbalance = wSum > 0 ? wMax*Pstream::nProcs()/wSum : 1;
+                if (imbalance > ps.balance.maxImbalance)
+                {
+                    const double t0 = clockSeconds();
+                    // every rank decomposes the gathered positions alike (cuts between
+                    // distinct coordinates: a particle's rank follows from its position)
+                    std::vector<char> buf;
+                    for (std::size_t i = 0; i < P.nOwned; ++i)
+                    {
+                        putBytes(buf, P.x[i]); putBytes(buf, P.y[i]); putBytes(buf, P.z[i]);
+                        putBytes(buf, P.kind[i]);
+                    }
+                    const std::vector<char> g = Pstream::allGatherBytes(buf);
+                    const std::size_t rec = 3*sizeof(scalar) + sizeof(std::int32_t), nAll = g.size()/rec;
+                    particleFields where;
+                    where.resize(nAll);
+                    const char* q = g.data();
+                    for (std::size_t i = 0; i < nAll; ++i)
+                    {
+                        where.x[i] = getBytes<scalar>(q); where.y[i] = getBytes<scalar>(q); where.z[i] = getBytes<scalar>(q);
+                        where.kind[i] = getBytes<std::int32_t>(q);
+                    }
+                    where.nOwned = nAll;
+                    const std::vector<int> proc = ps.dec.decompose(where);
+                    std::vector<scalar> wNew(Pstream::nProcs(), 0);
+                    for (std::size_t i = 0; i < nAll; ++i) wNew[proc[i]] += decomposition::weight(where.kind[i]);
+                    const scalar after = *std::max_element(wNew.begin(), wNew.end())*Pstream::nProcs()/std::max(wSum, 1e-300);
+                    // particles that change rank (those of this rank: its slice of the gather)
+                    std::vector<long long> counts;
+                    Pstream::allGatherBytes(std::vector<char>(P.nOwned), &counts);
+                    std::size_t off = 0;
+                    for (int r = 0; r < Pstream::myProcNo(); ++r) off += std::size_t(counts[r]);
+                    long long moved = 0;
+                    for (std::size_t i = 0; i < P.nOwned; ++i) moved += proc[off + i] != Pstream::myProcNo();
+                    moved = Pstream::reduceSum(moved);
+                    boxMin.clear(); boxMax.clear();
+                    for (const auto& b : ps.dec.boxes()) { boxMin.push_back(b.min); boxMax.push_back(b.max); }
+                    solver.setDecomposition(boxMin, boxMax);
+                    lastBalance = steps;
+                    ++nBalances;
+                    std::cout << "Load balancing at step " << rt.timeIndex() << ": imbalance " << imbalance << " > "
+                              << ps.balance.maxImbalance << " (particle weight max/mean; fluid and buffers 1, walls 1/4): "
+                              << ps.dec.method() << ", now " << after << "; " << moved << " particles move, "
+                              << clockSeconds() - t0 << " s\n";
+                }
+            }
 
             const bool logNow = steps % rt.logInterval() == 0 || rt.writeTime() || !rt.running();
             if (logNow)
@@ -232,6 +439,25 @@ int main(int argc, char** argv)
                     std::cout << "Boundary check: " << s.nInsideWalls << " fluid particles behind a wall surface ("
                               << s.nThroughWallLayer << " past the first wall-particle layer), "
                               << s.nEscapedTotal << " removed after leaving the domain (total)\n";
+                if (Pstream::parRun())
+                {
+                    const double wall = clockSeconds();
+                    const long long bytes = Pstream::bytesSent();
+                    const double comm = Pstream::commSeconds();
+                    const label dSteps = std::max<label>(steps - stepsAtLog, 1);
+                    const double owned = double(P.nOwned);
+                    std::vector<double> mx{owned, -owned, double(bytes - bytesAtLog)/dSteps,
+                                           (comm - commAtLog)/std::max(wall - wallAtLog, 1e-300)};
+                    Pstream::reduceMax(mx);
+                    std::cout << "Parallel: owned per rank " << -mx[1] << " .. " << mx[0] << " (mean "
+                              << double(s.nFluid + s.nWall + s.nInletBuffer + s.nOutletBuffer)/Pstream::nProcs()
+                              << "), halo ghosts " << s.nRemoteGhosts << " (all ranks), sent per step "
+                              << mx[2]/1e6 << " MB (max rank), communication " << 100*mx[3]
+                              << " % of the time (max rank)";
+                    if (!model.openBoundaries.empty()) std::cout << ", mirror requests " << s.nMirrorRequests;
+                    std::cout << ", rebalances " << nBalances << "\n";
+                    bytesAtLog = bytes; commAtLog = comm; wallAtLog = wall; stepsAtLog = steps;
+                }
                 std::cout << "Progress " << std::fixed << std::setprecision(1) << 100*frac << " %  ETA "
                           << hms(eta) << std::defaultfloat << std::setprecision(6) << "\n"
                           << "ExecutionTime = " << cpuSeconds() << " s  ClockTime = " << std::lround(wall)
@@ -246,9 +472,25 @@ int main(int argc, char** argv)
                 meta.nextId = solver.nextId();
                 meta.boundaryState = solver.boundaryState();
                 const std::string name = rt.writeTimeName(rt.value());
-                writeTimeDirectory(caseDir, name, P, meta, true, rt.writeVtp());
-                rt.purge(listTimes(caseDir));
-                writeSeriesIndices(caseDir);
+                if (Pstream::parRun())
+                {
+                    // one whole file per time: the master writes every rank's particles
+                    particleFields all;
+                    gatherParticles(P, all);
+                    if (Pstream::master())
+                    {
+                        writeTimeDirectory(caseDir, name, all, meta, true, rt.writeVtp());
+                        rt.purge(listTimes(caseDir));
+                        writeSeriesIndices(caseDir);
+                    }
+                    Pstream::barrier();
+                }
+                else
+                {
+                    writeTimeDirectory(caseDir, name, P, meta, true, rt.writeVtp());
+                    rt.purge(listTimes(caseDir));
+                    writeSeriesIndices(caseDir);
+                }
                 lastWrite = name;
                 std::cout << "Writing time " << name << "\n" << std::endl;
             }
@@ -262,8 +504,9 @@ int main(int argc, char** argv)
         const auto& s = solver.stats();
         const double loopWall = clockSeconds() - loopClock0;
         std::cout << "Run summary: " << steps << " steps, " << particleSteps << " particle-steps, "
-                  << (particleSteps > 0 ? 1e6*loopWall*omp_get_max_threads()/particleSteps : 0)
-                  << " us per particle-step per core (" << omp_get_max_threads() << " threads)\n"
+                  << (particleSteps > 0 ? 1e6*loopWall*omp_get_max_threads()*Pstream::nProcs()/particleSteps : 0)
+                  << " us per particle-step per core (" << Pstream::nProcs() << " ranks x " << omp_get_max_threads()
+                  << " threads)\n"
                   << "Wall check: " << s.nWallCrossingsTotal << " fluid particle-steps behind a wall surface, "
                   << s.nThroughWallLayerTotal << " past the first wall-particle layer; "
                   << s.nEscapedTotal << " particles left the domain\n\n";
@@ -273,8 +516,23 @@ int main(int argc, char** argv)
     catch (const FatalError& e)
     {
         std::cout.flush();
+        if (Pstream::parRun())
+        {
+            // an error every rank meets (a dictionary, a reduced check) is printed
+            // once, by the master, which then ends the job; a rank that meets one
+            // alone prints it with its number
+            if (!Pstream::master())
+            {
+                std::this_thread::sleep_for(std::chrono::seconds(2));
+                std::cerr << "[processor " << Pstream::myProcNo() << "]\n";
+            }
+            e.report(std::cerr);
+            std::cerr.flush();
+            Pstream::abort(1);
+        }
         e.report(std::cerr);
         return 1;
     }
+    Pstream::finalize();
     return 0;
 }

@@ -1,6 +1,7 @@
 #include "functionObject.H"
 #include "error.H"
 #include "openBoundaryFlux.H"
+#include "Pstream.H"
 #include "runTime.H"
 
 #include <cmath>
@@ -41,9 +42,13 @@ void functionObject::afterStep(const runState& s, bool isWriteTime)
 
 std::ofstream& functionObject::openFile(const runState& s, const std::string& file, const std::string& startTimeName)
 {
+    file_.close();
+    // nextWrite_ on every rank; the file on the master only (other ranks get a
+    // stream that discards what is written to it)
+    nextWrite_ = s.time + (writeControl_ == "runTime" ? writeInterval_ : 0);
+    if (!Pstream::master()) { file_.setstate(std::ios::badbit); return file_; }
     const fs::path dir = s.caseDir / "postProcessing" / name_ / startTimeName;
     fs::create_directories(dir);
-    file_.close();
     // a new start time directory per run; rerunning from the same start time replaces its file
     file_.open(dir / file, std::ios::out | std::ios::trunc);
     if (!file_) fatalError("cannot open " + (dir / file).string() + " for writing", "functionObject");

@@ -1,4 +1,5 @@
 #include "openBoundaryFlux.H"
+#include "Pstream.H"
 #include "error.H"
 #include "runTime.H"
 
@@ -24,6 +25,13 @@ openBoundaryFlux::totals openBoundaryFlux::measure(const runState& s) const
         if (s.P.kind[i] != std::int32_t(particleKind::fluid)) continue;
         t.M[s.P.phase[i]] += s.P.m[i];
         t.N[s.P.phase[i]] += 1;
+    }
+    // over all ranks: N exactly; M in MPI's order (a monitor: round-off may
+    // differ between rank counts)
+    for (std::size_t k = 0; k < nP; ++k)
+    {
+        t.M[k] = Pstream::reduceSumLog(t.M[k]);
+        t.N[k] = scalar(Pstream::reduceSum((long long)t.N[k]));
     }
     return t;
 }

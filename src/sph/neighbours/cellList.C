@@ -1,5 +1,8 @@
 #include "cellList.H"
 #include "error.H"
+#include "Pstream.H"
+
+#include <limits>
 
 #include <algorithm>
 #include <cmath>
@@ -63,94 +66,182 @@ void cellList::sortOwned(particleFields& P)
             else if (v[i] >= hi) v[i] -= L;
         }
     }
+    if (boxMin_.size() > 1) { migrate(P); nOwned_ = P.nOwned; }
     std::vector<std::int64_t> cellOf(nOwned_);
     #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nOwned_; ++i) cellOf[i] = cellIndex(P.xp[i], P.yp[i], P.zp[i]);
-    std::vector<std::uint32_t> order;
-    countingSort(cellOf, nOwned_, ownedStart_, order);
+    std::vector<std::uint32_t> cellStart, order;
+    countingSort(cellOf, nOwned_, cellStart, order);
     P.permute(order);
-    ghostStart_.assign(nCells() + 1, 0);
-    fluidPrefix_.assign(nOwned_ + 1, 0);
-    for (std::size_t i = 0; i < nOwned_; ++i)
-        fluidPrefix_[i + 1] = fluidPrefix_[i] + (P.kind[i] != std::int32_t(particleKind::wall));
-    fluidPrefix_.resize(nOwned_ + 1);
 }
 
-void cellList::indexGhostFluid(const particleFields& P)
+void cellList::setDecomposition(const std::vector<Vec3>& boxMin, const std::vector<Vec3>& boxMax, int me)
 {
-    fluidPrefix_.resize(nOwned_ + 1);
-    for (std::size_t i = nOwned_; i < P.size(); ++i)
-        fluidPrefix_.push_back(fluidPrefix_.back() + (P.kind[i] != std::int32_t(particleKind::wall)));
+    boxMin_ = boxMin;
+    boxMax_ = boxMax;
+    me_ = me;
+    const scalar inf = std::numeric_limits<scalar>::infinity();
+    for (std::size_t q = 0; q < boxMin_.size(); ++q)
+        for (int d = 0; d < 3; ++d)
+        {
+            if (d >= dim_) { boxMin_[q][d] = -inf; boxMax_[q][d] = inf; continue; }
+            if (box_.periodic[d])
+            {
+                boxMin_[q][d] = std::max(boxMin_[q][d], box_.min[d]);
+                boxMax_[q][d] = std::min(boxMax_[q][d], box_.max[d]);
+                continue;
+            }
+            if (boxMin_[q][d] <= box_.min[d]) boxMin_[q][d] = -inf;
+            if (boxMax_[q][d] >= box_.max[d]) boxMax_[q][d] = inf;
+        }
+    // the periodic shift set, 0 first
+    shifts_.assign(1, Vec3(0, 0, 0));
+    const Vec3 L = box_.length();
+    for (int d = 0; d < dim_; ++d)
+    {
+        if (!box_.periodic[d]) continue;
+        const std::size_t n = shifts_.size();
+        for (scalar sgn : {1.0, -1.0})
+            for (std::size_t k = 0; k < n; ++k)
+            {
+                Vec3 s = shifts_[k];
+                s[d] += sgn*L[d];
+                shifts_.push_back(s);
+            }
+    }
+    // targets: (q, S) whose R-dilated box meets this rank's box shifted by S
+    targets_.clear();
+    const scalar pad = R_*(1 + 1e-9);
+    for (int q = 0; q < int(boxMin_.size()); ++q)
+        for (const Vec3& S : shifts_)
+        {
+            if (q == me_ && S.x == 0 && S.y == 0 && S.z == 0) continue;
+            bool meets = true;
+            for (int d = 0; d < dim_ && meets; ++d)
+                meets = boxMin_[me_][d] + S[d] < boxMax_[q][d] + pad && boxMax_[me_][d] + S[d] > boxMin_[q][d] - pad;
+            if (meets) targets_.push_back({q, S});
+        }
 }
 
-std::size_t cellList::makePeriodicGhosts(particleFields& P)
+bool cellList::inDilatedBox(int q, scalar x, scalar y, scalar z, scalar pad) const
+{
+    const scalar r[3] = {x, y, z};
+    for (int d = 0; d < dim_; ++d)
+        if (!(r[d] >= boxMin_[q][d] - pad && r[d] < boxMax_[q][d] + pad)) return false;
+    return true;
+}
+
+int cellList::ownerOf(scalar x, scalar y, scalar z) const
+{
+    for (int q = 0; q < int(boxMin_.size()); ++q)
+        if (inDilatedBox(q, x, y, z, 0)) return q;
+    return me_;
+}
+
+std::size_t cellList::makeGhosts(particleFields& P)
 {
     nOwned_ = P.nOwned;
     ghostSource_.clear();
     ghostShift_.clear();
-    bool any = false;
-    for (int d = 0; d < dim_; ++d) any = any || box_.periodic[d];
-    if (!any) { ghostStart_.assign(nCells() + 1, 0); indexGhostFluid(P); return 0; }
-
-    const Vec3 L = box_.length();
-    for (std::size_t i = 0; i < nOwned_; ++i)
+    if (boxMin_.empty())
     {
-        const scalar pos[3] = {P.xp[i], P.yp[i], P.zp[i]};
-        // per direction: the possible shifts (0 always; +L near the low face, -L near
-        // the high face; both when the period is shorter than 2R)
-        scalar shifts[3][3];
-        int ns[3] = {1, 1, 1};
-        for (int d = 0; d < 3; ++d)
-        {
-            shifts[d][0] = 0;
-            if (d >= dim_ || !box_.periodic[d]) continue;
-            if (pos[d] - box_.min[d] < R_) shifts[d][ns[d]++] = L[d];
-            if (box_.max[d] - pos[d] < R_) shifts[d][ns[d]++] = -L[d];
-        }
-        for (int a = 0; a < ns[0]; ++a)
-            for (int b = 0; b < ns[1]; ++b)
-                for (int c = 0; c < ns[2]; ++c)
-                {
-                    if (a == 0 && b == 0 && c == 0) continue;
-                    ghostSource_.push_back(std::uint32_t(i));
-                    ghostShift_.push_back(Vec3(shifts[0][a], shifts[1][b], shifts[2][c]));
-                }
+        // serial: the one box is the domain
+        setDecomposition({box_.min}, {box_.max}, 0);
     }
-    // order the ghosts by cell
+    const scalar pad = R_*(1 + 1e-9);
+    const bool parallel = boxMin_.size() > 1;
+    std::vector<std::vector<char>> send(parallel ? boxMin_.size() : 0);
+    remoteSend_.assign(boxMin_.size(), {});
+    for (std::size_t i = 0; i < nOwned_; ++i)
+        for (const haloTarget& t : targets_)
+        {
+            const scalar gx = P.xp[i] + t.shift.x, gy = P.yp[i] + t.shift.y, gz = P.zp[i] + t.shift.z;
+            if (!inDilatedBox(t.proc, gx, gy, gz, pad)) continue;
+            if (t.proc == me_)
+            {
+                ghostSource_.push_back(std::uint32_t(i));
+                ghostShift_.push_back(t.shift);
+            }
+            else
+            {
+                P.pack(i, t.shift, send[t.proc]);
+                remoteSend_[t.proc].push_back(std::uint32_t(i));
+            }
+        }
     const std::size_t ng = ghostSource_.size();
-    std::vector<std::int64_t> cellOf(ng);
+    P.reserve(nOwned_ + ng);
     for (std::size_t g = 0; g < ng; ++g)
     {
-        const std::uint32_t s = ghostSource_[g];
-        const Vec3& sh = ghostShift_[g];
-        cellOf[g] = cellIndex(P.xp[s] + sh.x, P.yp[s] + sh.y, P.zp[s] + sh.z);
-    }
-    std::vector<std::uint32_t> order;
-    countingSort(cellOf, ng, ghostStart_, order);
-    std::vector<std::uint32_t> src(ng);
-    std::vector<Vec3> shift(ng);
-    for (std::size_t g = 0; g < ng; ++g) { src[g] = ghostSource_[order[g]]; shift[g] = ghostShift_[order[g]]; }
-    ghostSource_.swap(src);
-    ghostShift_.swap(shift);
-
-    P.reserve(nOwned_ + ng);
-    for (std::size_t g = 0; g < ng; ++g) P.appendCopy(ghostSource_[g]);
-    updateGhostPositions(P);
-    indexGhostFluid(P);
-    return ng;
-}
-
-void cellList::updateGhostPositions(particleFields& P) const
-{
-    for (std::size_t g = 0; g < ghostSource_.size(); ++g)
-    {
-        const std::uint32_t s = ghostSource_[g];
-        const std::size_t i = nOwned_ + g;
-        P.xp[i] = P.xp[s] + ghostShift_[g].x;
-        P.yp[i] = P.yp[s] + ghostShift_[g].y;
-        P.zp[i] = P.zp[s] + ghostShift_[g].z;
+        const std::size_t i = P.appendCopy(ghostSource_[g]);
+        P.xp[i] = P.xp[ghostSource_[g]] + ghostShift_[g].x;
+        P.yp[i] = P.yp[ghostSource_[g]] + ghostShift_[g].y;
+        P.zp[i] = P.zp[ghostSource_[g]] + ghostShift_[g].z;
         P.x[i] = P.xp[i]; P.y[i] = P.yp[i]; P.z[i] = P.zp[i];
     }
+    remoteProcs_.clear();
+    remoteRecvOffset_.clear();
+    remoteRecvCount_.clear();
+    nRemoteGhosts_ = 0;
+    if (parallel)
+    {
+        const std::vector<std::vector<char>> recv = Pstream::allToAllBytes(send);
+        std::vector<std::vector<std::uint32_t>> sendLists;
+        const std::size_t rb = P.recordBytes();
+        for (int q = 0; q < int(boxMin_.size()); ++q)
+        {
+            if (q == me_) continue;
+            const std::size_t nr = recv[q].size()/rb;
+            if (nr == 0 && remoteSend_[q].empty()) continue;
+            remoteProcs_.push_back(q);
+            sendLists.push_back(remoteSend_[q]);
+            remoteRecvOffset_.push_back(P.size());
+            remoteRecvCount_.push_back(nr);
+            P.unpackAppend(recv[q]);
+            // ghosts are positioned at xp; their x is the same point
+            for (std::size_t i = P.size() - nr; i < P.size(); ++i) { P.x[i] = P.xp[i]; P.y[i] = P.yp[i]; P.z[i] = P.zp[i]; }
+            nRemoteGhosts_ += nr;
+        }
+        remoteSend_.swap(sendLists);
+    }
+    buildIndex(P);
+    return P.size() - nOwned_;
+}
+
+void cellList::buildIndex(const particleFields& P)
+{
+    // counting sort of owned and ghost particles by cell, then by id within a
+    // cell (insertion sort: a few particles per cell, nearly in order)
+    const std::size_t n = P.size();
+    std::vector<std::int64_t> cellOf(n);
+    #pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) cellOf[i] = cellIndex(P.xp[i], P.yp[i], P.zp[i]);
+    countingSort(cellOf, n, cellStart_, mmap_);
+    const std::int64_t nc = nCells();
+    const label* id = P.id.data();
+    #pragma omp parallel for schedule(static)
+    for (std::int64_t c = 0; c < nc; ++c)
+    {
+        const std::uint32_t b0 = cellStart_[c], b1 = cellStart_[c + 1];
+        for (std::uint32_t j = b0 + 1; j < b1; ++j)
+        {
+            const std::uint32_t v = mmap_[j];
+            std::uint32_t k = j;
+            while (k > b0 && id[mmap_[k - 1]] > id[v]) { mmap_[k] = mmap_[k - 1]; --k; }
+            mmap_[k] = v;
+        }
+    }
+    mx_.resize(n); my_.resize(n); mz_.resize(n); mkind_.resize(n); minv_.resize(n);
+    #pragma omp parallel for schedule(static)
+    for (std::size_t j = 0; j < n; ++j)
+    {
+        const std::uint32_t i = mmap_[j];
+        mx_[j] = P.xp[i]; my_[j] = P.yp[i]; mz_[j] = P.zp[i];
+        mkind_[j] = P.kind[i];
+        minv_[i] = std::uint32_t(j);
+    }
+    fluidPrefix_.assign(n + 1, 0);
+    for (std::size_t j = 0; j < n; ++j)
+        fluidPrefix_[j + 1] = fluidPrefix_[j] + (mkind_[j] != std::int32_t(particleKind::wall));
 }
 
 void cellList::buildNeighbourLists(const particleFields& P)
@@ -163,9 +254,11 @@ void cellList::buildNeighbourLists(const particleFields& P)
 
 std::size_t cellList::bytes() const
 {
-    std::size_t b = (ownedStart_.capacity() + ghostStart_.capacity() + start_.capacity() + nbr_.capacity()
-                     + 2*val_.capacity() + nFluid_.capacity()
-                     + ghostSource_.capacity())*sizeof(std::uint32_t) + ghostShift_.capacity()*sizeof(Vec3);
+    std::size_t b = (cellStart_.capacity() + start_.capacity() + nbr_.capacity()
+                     + 2*val_.capacity() + nFluid_.capacity() + mmap_.capacity() + minv_.capacity()
+                     + mkind_.capacity() + fluidPrefix_.capacity()
+                     + ghostSource_.capacity())*sizeof(std::uint32_t) + ghostShift_.capacity()*sizeof(Vec3)
+                   + (mx_.capacity() + my_.capacity() + mz_.capacity())*sizeof(scalar);
     for (const auto& t : threadBuf_) b += t.capacity()*sizeof(std::uint32_t);
     for (const auto& t : threadVal_) b += t.capacity()*sizeof(scalar);
     return b;

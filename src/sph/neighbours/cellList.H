@@ -23,6 +23,8 @@ Description
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <initializer_list>
 #include <cstdint>
 #include <vector>
 #include <omp.h>
@@ -64,17 +66,35 @@ public:
         return cellCoord(x, 0) + std::int64_t(n_[0])*(cellCoord(y, 1) + std::int64_t(n_[1])*cellCoord(z, 2));
     }
 
-    //- Sort owned particles [0, nOwned) by the cell of (xp, yp, zp); permutes all fields
+    //- The subdomains of a parallel run (one per rank, from the decomposition;
+    //  half-open, min <= x < max) and this rank's index. Sides on a
+    //  non-periodic domain bound reach to infinity. Without a call (serial) the
+    //  one box is the domain.
+    void setDecomposition(const std::vector<Vec3>& boxMin, const std::vector<Vec3>& boxMax, int me);
+    int nBoxes() const { return int(boxMin_.size()); }
+    //- The box (rank) holding the point, after the periodic wrap
+    int ownerOf(scalar x, scalar y, scalar z) const;
+
+    //- Move every owned particle whose (wrapped) xp lies in another rank's box
+    //  there, with all its fields; particles from other ranks are appended
+    //  (parallel runs only; called by sortOwned). Returns the number sent.
+    std::size_t migrate(particleFields& P);
+
+    //- Wrap xp into the periodic box, migrate (parallel), and sort the owned
+    //  particles [0, nOwned) by the cell of (xp, yp, zp); permutes all fields
     void sortOwned(particleFields& P);
 
-    //- Append periodic images of owned particles (positions xp shifted) and index
-    //  them by cell. Returns the number of ghosts. ghostSource()/ghostShift() say
-    //  where each came from.
-    std::size_t makePeriodicGhosts(particleFields& P);
+    //- Append the ghosts (periodic images of owned particles, and in parallel
+    //  the owned particles of other ranks within R of this rank's box, images
+    //  included) and build the canonical cell index. Returns the number of ghosts.
+    //  Serial: ghostSource()/ghostShift() say where each came from.
+    std::size_t makeGhosts(particleFields& P);
+    std::size_t makePeriodicGhosts(particleFields& P) { return makeGhosts(P); }
 
-    //- Copy the listed fields of every ghost from its source (forward communication)
+    //- Copy the listed fields of every ghost from its source (forward
+    //  communication: local images, then one message per neighbour rank)
     template<class... Vecs>
-    void updateGhosts(Vecs&... fields) const
+    void updateGhosts(Vecs&... fields)
     {
         const std::size_t n0 = nOwned_;
         for (std::size_t g = 0; g < ghostSource_.size(); ++g)
@@ -82,17 +102,20 @@ public:
             const std::uint32_t s = ghostSource_[g];
             ((fields[n0 + g] = fields[s]), ...);
         }
+        if (!remoteProcs_.empty()) updateRemote({&fields...});
     }
-    //- Ghost predicted positions from their sources
-    void updateGhostPositions(particleFields& P) const;
 
     const std::vector<std::uint32_t>& ghostSource() const { return ghostSource_; }
+    //- Ghosts received from other ranks (they follow the local images)
+    std::size_t nRemoteGhosts() const { return nRemoteGhosts_; }
+    //- Bytes this rank sent in halo updates since the last call (benchmark)
+    const std::vector<int>& neighbourRanks() const { return remoteProcs_; }
 
     //- The rows of cells of the +-cellsPerSupport stencil around the cell of
-    //  (x, y, z), in row order: the index ranges [b0, b1) of the owned and of
-    //  the ghost particles in each row's cells (the one walk of the stencil, for
-    //  the neighbour lists and the point queries). Returns the number of rows.
-    struct rowRanges { std::uint32_t owned[2], ghost[2]; };
+    //  (x, y, z), in row order: the range [b0, b1) of the cell index (owned and
+    //  ghost particles together, each cell's particles in id order) of each
+    //  row's cells. Returns the number of rows.
+    struct rowRanges { std::uint32_t r[2]; };
     static constexpr int maxStencilRows = (2*cellsPerSupport + 1)*(2*cellsPerSupport + 1);
     int stencilRows(scalar x, scalar y, scalar z, rowRanges (&rows)[maxStencilRows]) const
     {
@@ -109,34 +132,28 @@ public:
                 const int iy = cy + dy;
                 if (iy < 0 || iy >= n_[1]) continue;
                 const std::int64_t row = std::int64_t(n_[0])*(iy + std::int64_t(n_[1])*iz);
-                rows[m++] = {{ownedStart_[row + x0], ownedStart_[row + x1 + 1]},
-                             {std::uint32_t(nOwned_ + ghostStart_[row + x0]),
-                              std::uint32_t(nOwned_ + ghostStart_[row + x1 + 1])}};
+                rows[m++] = {{cellStart_[row + x0], cellStart_[row + x1 + 1]}};
             }
         }
         return m;
     }
 
     //- fn(b, r2) for every particle b (owned and ghost, any kind) within R of the
-    //  point (x, y, z), the owned ones first, each in index order (the open
-    //  boundaries' mirror points)
+    //  point (x, y, z), in the canonical order (cells in index order, by id within
+    //  a cell): the same sequence on any rank that holds the point's neighbourhood
     template<class Fn>
-    void forEachNear(scalar x, scalar y, scalar z, Fn&& fn, const particleFields& P) const
+    void forEachNear(scalar x, scalar y, scalar z, Fn&& fn) const
     {
         const scalar R2 = R_*R_;
-        auto scan = [&](const std::uint32_t (&rg)[2])
-        {
-            for (std::uint32_t b = rg[0]; b < rg[1]; ++b)
-            {
-                const scalar ddx = x - P.xp[b], ddy = y - P.yp[b], ddz = dim_ == 3 ? z - P.zp[b] : scalar(0);
-                const scalar r2 = ddx*ddx + ddy*ddy + ddz*ddz;
-                if (r2 < R2) fn(b, r2);
-            }
-        };
         rowRanges rows[maxStencilRows];
         const int m = stencilRows(x, y, z, rows);
-        for (int r = 0; r < m; ++r) scan(rows[r].owned);
-        for (int r = 0; r < m; ++r) scan(rows[r].ghost);
+        for (int r = 0; r < m; ++r)
+            for (std::uint32_t b = rows[r].r[0]; b < rows[r].r[1]; ++b)
+            {
+                const scalar ddx = x - mx_[b], ddy = y - my_[b], ddz = dim_ == 3 ? z - mz_[b] : scalar(0);
+                const scalar r2 = std::fma(ddz, ddz, std::fma(ddy, ddy, ddx*ddx));
+                if (r2 < R2) fn(mmap_[b], r2);
+            }
     }
 
     //- Neighbour lists of the owned particles: start_[a] .. start_[a+1] into nbr_.
@@ -174,11 +191,32 @@ private:
     std::array<int, 3> n_{1, 1, 1};
 
     std::size_t nOwned_ = 0;
-    std::vector<std::uint32_t> ownedStart_, ghostStart_;   // per cell, size nCells + 1
+    //- The canonical cell index over owned and ghost particles: sorted by
+    //  (cell, id); positions and kinds copied in that order, the particle index
+    //  of each entry (mmap_) and the entry of each particle (minv_)
+    std::vector<std::uint32_t> cellStart_;                 // per cell, size nCells + 1
+    std::vector<scalar> mx_, my_, mz_;
+    std::vector<std::int32_t> mkind_;
+    std::vector<std::uint32_t> mmap_, minv_;
+    std::vector<std::uint32_t> fluidPrefix_;               // fluid entries before index entry i
+    void buildIndex(const particleFields& P);
     std::vector<std::uint32_t> ghostSource_;
-    std::vector<std::uint32_t> fluidPrefix_;   // fluid particles before index i (owned, then ghosts)
-    void indexGhostFluid(const particleFields& P);
     std::vector<Vec3> ghostShift_;
+
+    // the decomposition: every rank's box; this rank's index
+    std::vector<Vec3> boxMin_, boxMax_;
+    int me_ = 0;
+    //- (rank, shift) pairs whose R-dilated box can hold images of this rank's particles
+    struct haloTarget { int proc; Vec3 shift; };
+    std::vector<haloTarget> targets_;
+    std::vector<Vec3> shifts_;                             // the periodic shift set (0 first)
+    // remote ghosts: per neighbour rank, the sent particles and the received count
+    std::vector<int> remoteProcs_;
+    std::vector<std::vector<std::uint32_t>> remoteSend_;
+    std::vector<std::size_t> remoteRecvOffset_, remoteRecvCount_;
+    std::size_t nRemoteGhosts_ = 0;
+    void updateRemote(std::initializer_list<std::vector<scalar>*> fields);
+    bool inDilatedBox(int q, scalar x, scalar y, scalar z, scalar pad) const;
 
     std::vector<std::uint32_t> start_, nbr_;
     std::vector<scalar> val_;

@@ -57,7 +57,9 @@ static inline void compactRange(scalar xa, scalar ya, scalar za, std::uint32_t a
     {
         const std::uint32_t b = b0 + j + k;
         const scalar dx = xa - xp[b], dy = ya - yp[b], dz = za - zp[b];
-        d2[k] = dx*dx + dy*dy + dz*dz;
+        // the AVX-512 body's formula exactly: a pair's r2 is the same bits
+        // wherever it falls in a range (ranges differ between ranks)
+        d2[k] = std::fma(dz, dz, std::fma(dy, dy, dx*dx));
     }
     for (std::uint32_t k = 0; k < rest; ++k)
     {
@@ -81,10 +83,13 @@ void cellList::buildNeighbourLists(const particleFields& P, Init&& init, Batch&&
     std::vector<std::size_t> threadCount(nt + 1, 0);
     const scalar R2 = R_*R_;
     const std::int32_t wallKind = std::int32_t(particleKind::wall);
-    const scalar* __restrict xp = P.xp.data();
-    const scalar* __restrict yp = P.yp.data();
-    const scalar* __restrict zp = P.zp.data();
+    // candidates come from the canonical cell index (entries, not particles)
+    const scalar* __restrict xp = mx_.data();
+    const scalar* __restrict yp = my_.data();
+    const scalar* __restrict zp = mz_.data();
+    const std::int32_t* __restrict mkind = mkind_.data();
     const std::int32_t* __restrict kind = P.kind.data();
+    const std::uint32_t* __restrict mmap = mmap_.data();
 
     // thread ranges of equal estimated work: a fluid particle keeps every
     // neighbour, a wall only fluid ones and skips cells without fluid (weight 4 : 1)
@@ -116,14 +121,15 @@ void cellList::buildNeighbourLists(const particleFields& P, Init&& init, Batch&&
         for (std::size_t a = lo; a < hi; ++a)
         {
             start_[a] = std::uint32_t(buf.size());   // local offset for now
-            const scalar xa = xp[a], ya = yp[a], za = zp[a];
+            const std::uint32_t ea = minv_[a];
+            const scalar xa = xp[ea], ya = yp[ea], za = zp[ea];
             const bool onlyFluid = kind[a] == wallKind;
             std::size_t nF = 0, nO = 0;
             rowRanges rows[maxStencilRows];
             const int nRows = stencilRows(xa, ya, za, rows);
             for (int r = 0; r < nRows; ++r)
-                for (const std::uint32_t* rg : {rows[r].owned, rows[r].ghost})
                 {
+                    const std::uint32_t* rg = rows[r].r;
                     const std::uint32_t b0 = rg[0], len = rg[1] - rg[0];
                     if (len == 0) continue;
                     // a wall keeps fluid neighbours only: skip ranges without fluid
@@ -131,15 +137,15 @@ void cellList::buildNeighbourLists(const particleFields& P, Init&& init, Batch&&
                     if (rowR2.size() < len) rowR2.resize(2*len);
                     if (candF.size() < nF + len) { candF.resize(2*(nF + len)); r2F.resize(2*(nF + len)); }
                     if (candO.size() < nO + len) { candO.resize(2*(nO + len)); r2O.resize(2*(nO + len)); }
-                    compactRange(xa, ya, za, std::uint32_t(a), b0, len, xp, yp, zp, kind, R2, onlyFluid,
+                    compactRange(xa, ya, za, ea, b0, len, xp, yp, zp, mkind, R2, onlyFluid,
                                  rowR2.data(), candF.data(), r2F.data(), nF, candO.data(), r2O.data(), nO);
                 }
             const std::size_t mF = nF, mO = nO;
             const std::size_t off = buf.size();
             buf.resize(off + mF + mO);
             vals.resize(off + mF + mO);
-            std::copy(candF.begin(), candF.begin() + mF, buf.begin() + off);
-            std::copy(candO.begin(), candO.begin() + mO, buf.begin() + off + mF);
+            for (std::size_t k = 0; k < mF; ++k) buf[off + k] = mmap[candF[k]];
+            for (std::size_t k = 0; k < mO; ++k) buf[off + mF + k] = mmap[candO[k]];
             nFluid_[a] = std::uint32_t(mF);
             auto acc = init(a);
             batch(acc, a, r2F.data(), vals.data() + off, mF);

@@ -1,5 +1,7 @@
 #include "particleFields.H"
 
+#include <cstring>
+
 namespace sph
 {
 
@@ -73,6 +75,45 @@ void particleFields::append(particleFields& other)
     auto theirsS = other.scalarFields();
     for (std::size_t f = 0; f < mineS.size(); ++f)
         mineS[f].data->insert(mineS[f].data->end(), theirsS[f].data->begin(), theirsS[f].data->end());
+}
+
+std::size_t particleFields::recordBytes()
+{
+    return sizeof(label) + intFields().size()*sizeof(std::int32_t) + scalarFields().size()*sizeof(scalar);
+}
+
+void particleFields::pack(std::size_t i, const Vec3& shift, std::vector<char>& buf)
+{
+    const std::size_t o = buf.size();
+    buf.resize(o + recordBytes());
+    char* q = buf.data() + o;
+    std::memcpy(q, &id[i], sizeof(label)); q += sizeof(label);
+    for (auto& f : intFields()) { std::memcpy(q, &(*f.data)[i], sizeof(std::int32_t)); q += sizeof(std::int32_t); }
+    for (auto& f : scalarFields())
+    {
+        scalar v = (*f.data)[i];
+        if (f.data == &x || f.data == &xp) v += shift.x;
+        else if (f.data == &y || f.data == &yp) v += shift.y;
+        else if (f.data == &z || f.data == &zp) v += shift.z;
+        std::memcpy(q, &v, sizeof(scalar)); q += sizeof(scalar);
+    }
+}
+
+std::size_t particleFields::unpackAppend(const std::vector<char>& buf)
+{
+    const std::size_t rb = recordBytes(), n = buf.size()/rb, n0 = size();
+    resize(n0 + n);
+    auto ints = intFields();
+    auto scalars = scalarFields();
+    const char* q = buf.data();
+    for (std::size_t k = 0; k < n; ++k)
+    {
+        const std::size_t i = n0 + k;
+        std::memcpy(&id[i], q, sizeof(label)); q += sizeof(label);
+        for (auto& f : ints) { std::memcpy(&(*f.data)[i], q, sizeof(std::int32_t)); q += sizeof(std::int32_t); }
+        for (auto& f : scalars) { std::memcpy(&(*f.data)[i], q, sizeof(scalar)); q += sizeof(scalar); }
+    }
+    return n;
 }
 
 std::size_t particleFields::bytesPerParticle()

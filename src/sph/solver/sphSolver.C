@@ -1,6 +1,7 @@
 #include "sphSolver.H"
 #include "pairLoop.H"
 #include "pairTerms.H"
+#include "Pstream.H"
 #include "predictorCorrector.H"
 #include "wallExtrapolation.H"
 
@@ -66,6 +67,7 @@ sphSolver::sphSolver(const sphModel& model, particleFields& P)
     counters_.toOutlet = counters_.out = counters_.in;
     counters_.lost.assign(nPh, 0);
     for (std::size_t i = 0; i < P_.size(); ++i) nextId_ = std::max<label>(nextId_, P_.id[i] + 1);
+    nextId_ = label(Pstream::reduceMax(double(nextId_)));
     setBoundaryState({});
 
     // Each inlet delivers exactly rho0 ramp Ubar A: its buffer's lattice columns
@@ -76,17 +78,34 @@ sphSolver::sphSolver(const sphModel& model, particleFields& P)
     const int nW = int(model.walls.size());
     std::vector<scalar> flux(nOb, 0);
     const scalar cell = std::pow(model.dx, model.dim);
+    std::vector<keyedTerm> terms;
     for (std::size_t i = 0; i < P_.size(); ++i)
         if (P_.kind[i] == inletKind)
         {
             const auto& ob = model.openBoundaries[P_.patch[i] - nW];
-            flux[P_.patch[i] - nW] += ob.profile->meanNormal(Vec3(P_.x[i], P_.y[i], P_.z[i]))*cell/ob.depth;
+            terms.push_back({P_.id[i], P_.patch[i] - nW, 0,
+                             ob.profile->meanNormal(Vec3(P_.x[i], P_.y[i], P_.z[i]))*cell/ob.depth});
         }
+    orderedSum(terms, flux);
     for (std::size_t o = 0; o < nOb; ++o)
     {
         const auto& ob = model.openBoundaries[o];
         if (ob.isInlet() && flux[o] > 0) inletScale_[o] = ob.profile->mean()*ob.fp.area()/flux[o];
     }
+}
+
+void sphSolver::setDecomposition(const std::vector<Vec3>& boxMin, const std::vector<Vec3>& boxMax)
+{
+    cells_.setDecomposition(boxMin, boxMax, Pstream::myProcNo());
+}
+
+void sphSolver::orderedSum(std::vector<keyedTerm>& terms, std::vector<scalar>& sums)
+{
+    std::vector<keyedTerm> all = Pstream::allGather(terms);
+    std::sort(all.begin(), all.end(), [](const keyedTerm& a, const keyedTerm& b)
+    { return a.id != b.id ? a.id < b.id : (a.type != b.type ? a.type < b.type : a.bin < b.bin); });
+    for (const keyedTerm& t : all) sums.at(std::size_t(t.bin)) += t.v;
+    terms.swap(all);
 }
 
 scalar sphSolver::inletFactor(const openBoundaryPatch& ob, scalar t) const
@@ -153,6 +172,13 @@ scalar sphSolver::stableDeltaT(std::string& limiter) const
         maxA = std::max(maxA, std::sqrt(P_.ax[i]*P_.ax[i] + P_.ay[i]*P_.ay[i] + P_.az[i]*P_.az[i]));
     }
     if (model_.viscosity) for (scalar nu : nuOf_) maxNu = std::max(maxNu, nu);
+    {
+        // a non-finite value on any rank must reach every rank (NaN is not ordered in max)
+        std::vector<double> m{maxUc, maxA, std::isfinite(maxUc) && std::isfinite(maxA) ? 0.0 : 1.0};
+        Pstream::reduceMax(m);
+        maxUc = m[0]; maxA = m[1];
+        if (m[2] > 0) maxUc = std::numeric_limits<scalar>::infinity();
+    }
 
     const scalar h = model_.h;
     const scalar inf = std::numeric_limits<scalar>::infinity();
@@ -317,14 +343,17 @@ void sphSolver::step(scalar dt)
         const auto& obs = model_.openBoundaries;
         const int nW = int(model_.walls.size());
         std::vector<scalar> sum(uRef_.size(), 0), cnt(uRef_.size(), 0);
+        std::vector<keyedTerm> terms;
         for (std::size_t i = 0; i < P_.nOwned; ++i)
             if (P_.kind[i] == outletKind)
             {
                 const auto& ob = obs[P_.patch[i] - nW];
                 const std::size_t k = ob.binOffset + std::size_t(ob.binOf(Vec3(P_.xp[i], P_.yp[i], P_.zp[i])));
-                sum[k] += mirrorUn_[i];
-                cnt[k] += 1;
+                terms.push_back({P_.id[i], std::int32_t(k), 0, mirrorUn_[i]});
             }
+        // in id order over all ranks: the same bits on any rank count
+        orderedSum(terms, sum);
+        for (const keyedTerm& t : terms) cnt[std::size_t(t.bin)] += 1;
         for (const auto& ob : obs)
         {
             if (ob.isInlet()) continue;
@@ -355,7 +384,8 @@ void sphSolver::densityStage(const boundKernel<K, D>& kern)
     // cell sort, periodic ghosts, neighbour lists with the density, and the
     // open-boundary buffers' state: what both the evaluation and the output need
     cells_.sortOwned(P_);
-    stats_.nGhost = label(cells_.makePeriodicGhosts(P_));
+    stats_.nGhost = label(cells_.makeGhosts(P_));
+    stats_.nRemoteGhosts = label(cells_.nRemoteGhosts());
     buildListsAndDensity(kern);
     stats_.nPairs = cells_.nPairs();
     cells_.updateGhosts(P_.rhop, P_.V, P_.p, P_.uxp, P_.uyp, P_.uzp);
@@ -546,17 +576,30 @@ void sphSolver::buildListsAndDensity(const boundKernel<K, D>& kern)
         [&](scalar& sumW, std::size_t a, const scalar* __restrict r2, scalar* __restrict out, std::size_t m)
         {
             // a wall keeps W (its extrapolation), a fluid particle grad W's factor F
+            // the sum in 8 fixed lanes combined in a fixed tree: the same bits for
+            // the same list whatever the vectoriser or the buffers' alignment
             const bool wall = P.kind[a] == wallKind;
-            scalar s = 0;
-            #pragma omp simd reduction(+ : s)
-            for (std::size_t k = 0; k < m; ++k)
+            scalar lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+            std::size_t k = 0;
+            for (; k + 8 <= m; k += 8)
+            {
+                #pragma omp simd
+                for (int j = 0; j < 8; ++j)
+                {
+                    scalar W, F;
+                    kern.WF(std::sqrt(r2[k + j]), W, F);
+                    out[k + j] = wall ? W : F;
+                    lane[j] += W;
+                }
+            }
+            for (int j = 0; k < m; ++k, ++j)
             {
                 scalar W, F;
                 kern.WF(std::sqrt(r2[k]), W, F);
                 out[k] = wall ? W : F;
-                s += W;
+                lane[j] += W;
             }
-            sumW += s;
+            sumW += ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
         },
         [&](std::size_t a, scalar sumW)
         {
@@ -574,6 +617,25 @@ void sphSolver::buildListsAndDensity(const boundKernel<K, D>& kern)
 }
 
 template<class K, int D>
+bool sphSolver::mirrorValues(const boundKernel<K, D>& kern, const Vec3& xm, const scalar (&d)[3], int nf,
+                             bool firstOrder, scalar (&out)[4]) const
+{
+    const particleFields& P = P_;
+    openBoundary::mirrorSums<D> ms;
+    cells_.forEachNear(xm.x, xm.y, xm.z, [&](std::uint32_t a, scalar r2)
+    {
+        if (P.kind[a] != fluidKind) return;
+        scalar W, F;
+        kern.WF(std::sqrt(r2), W, F);
+        const scalar r[3] = {P.xp[a] - xm.x, P.yp[a] - xm.y, D == 3 ? P.zp[a] - xm.z : scalar(0)};
+        const scalar f[4] = {P.p[a], P.uxp[a], P.uyp[a], P.uzp[a]};
+        ms.add(P.V[a], W, F, r, f, nf);
+    });
+    out[0] = out[1] = out[2] = out[3] = 0;
+    return ms.extrapolate(d, out, nf, firstOrder);
+}
+
+template<class K, int D>
 void sphSolver::bufferPass(const boundKernel<K, D>& kern)
 {
     // Each buffer particle b takes what it does not prescribe from the fluid at its
@@ -581,12 +643,74 @@ void sphSolver::bufferPass(const boundKernel<K, D>& kern)
     // (openBoundary::mirrorSums). Inlet: velocity prescribed, pressure extrapolated
     // (or prescribed). Outlet: velocity extrapolated, pressure prescribed (with the
     // characteristic correction by default).
+    // In parallel, a mirror point in another rank's box is evaluated there (the
+    // halo is one support deep, the mirror point up to two buffer depths away):
+    // a request (x_m, d, nf, order) goes to the owner of x_m, which replies with
+    // the extrapolated values, computed over the same particles in the same order.
     particleFields& P = P_;
     const auto& obs = model_.openBoundaries;
     const int nW = int(model_.walls.size());
     const std::size_t n = P.nOwned;
     const scalar t = stageTime_;
     mirrorUn_.assign(n, 0);
+    std::vector<std::array<scalar, 4>> outOf(n);
+    std::vector<std::uint8_t> anyOf(n, 0);
+    const bool par = Pstream::parRun();
+    const int me = Pstream::myProcNo();
+    std::vector<std::vector<char>> request(par ? Pstream::nProcs() : 0);
+    std::vector<std::vector<std::uint32_t>> requested(request.size());
+    for (std::size_t b = 0; b < n; ++b)
+    {
+        const std::int32_t kb = P.kind[b];
+        if (!isBuffer(kb) || !par) continue;
+        const openBoundaryPatch& ob = obs[P.patch[b] - nW];
+        const Vec3 xb(P.xp[b], P.yp[b], P.zp[b]);
+        const Vec3 xm = xb - (2*ob.fp.s(xb))*ob.fp.normal;
+        const int q = cells_.ownerOf(xm.x, xm.y, xm.z);
+        if (q == me) continue;
+        const scalar rec[8] = {xm.x, xm.y, xm.z, xb.x - xm.x, xb.y - xm.y, xb.z - xm.z,
+                               scalar(kb == inletKind ? 1 : 4), scalar(ob.firstOrder ? 1 : 0)};
+        for (scalar v : rec) putBytes(request[q], v);
+        requested[q].push_back(std::uint32_t(b));
+        anyOf[b] = 2;                       // answered remotely
+    }
+    label nRequests = 0;
+    if (par)
+    {
+        const auto asked = Pstream::allToAllBytes(request);
+        std::vector<std::vector<char>> reply(asked.size());
+        for (std::size_t q = 0; q < asked.size(); ++q)
+        {
+            const std::size_t nr = asked[q].size()/(8*sizeof(scalar));
+            const scalar* r = reinterpret_cast<const scalar*>(asked[q].data());
+            reply[q].resize(nr*5*sizeof(scalar));
+            scalar* w = reinterpret_cast<scalar*>(reply[q].data());
+            #pragma omp parallel for schedule(dynamic, 16)
+            for (std::size_t k = 0; k < nr; ++k)
+            {
+                const scalar* rk = r + 8*k;
+                const scalar d[3] = {rk[3], rk[4], rk[5]};
+                scalar out[4];
+                const bool any = mirrorValues(kern, Vec3(rk[0], rk[1], rk[2]), d, int(rk[6]), rk[7] > 0, out);
+                w[5*k] = any ? 1 : 0;
+                for (int j = 0; j < 4; ++j) w[5*k + 1 + j] = out[j];
+            }
+        }
+        const auto answered = Pstream::allToAllBytes(reply);
+        for (std::size_t q = 0; q < answered.size(); ++q)
+        {
+            const scalar* r = reinterpret_cast<const scalar*>(answered[q].data());
+            for (std::size_t k = 0; k < requested[q].size(); ++k)
+            {
+                const std::uint32_t b = requested[q][k];
+                anyOf[b] = r[5*k] > 0 ? 3 : 2;
+                for (int j = 0; j < 4; ++j) outOf[b][j] = r[5*k + 1 + j];
+            }
+            nRequests += label(requested[q].size());
+        }
+    }
+    stats_.nMirrorRequests = label(Pstream::reduceSum((long long)nRequests));
+
     #pragma omp parallel for schedule(dynamic, 64)
     for (std::size_t b = 0; b < n; ++b)
     {
@@ -597,20 +721,16 @@ void sphSolver::bufferPass(const boundKernel<K, D>& kern)
         const Vec3 nrm = ob.fp.normal;
         const Vec3 xb(P.xp[b], P.yp[b], P.zp[b]);
         const Vec3 xm = xb - (2*ob.fp.s(xb))*nrm;
-        openBoundary::mirrorSums<D> ms;
         const int nf = kb == inletKind ? 1 : 4;
-        cells_.forEachNear(xm.x, xm.y, xm.z, [&](std::uint32_t a, scalar r2)
-        {
-            if (P.kind[a] != fluidKind) return;
-            scalar W, F;
-            kern.WF(std::sqrt(r2), W, F);
-            const scalar r[3] = {P.xp[a] - xm.x, P.yp[a] - xm.y, D == 3 ? P.zp[a] - xm.z : scalar(0)};
-            const scalar f[4] = {P.p[a], P.uxp[a], P.uyp[a], P.uzp[a]};
-            ms.add(P.V[a], W, F, r, f, nf);
-        }, P);
         const scalar d[3] = {xb.x - xm.x, xb.y - xm.y, xb.z - xm.z};
         scalar out[4] = {0, 0, 0, 0};
-        const bool any = ms.extrapolate(d, out, nf, ob.firstOrder);
+        bool any;
+        if (anyOf[b] >= 2)
+        {
+            any = anyOf[b] == 3;
+            for (int j = 0; j < 4; ++j) out[j] = outOf[b][j];
+        }
+        else any = mirrorValues(kern, xm, d, nf, ob.firstOrder, out);
         scalar p;
         if (kb == inletKind)
         {
@@ -790,6 +910,7 @@ void sphSolver::afterStep()
     const int dim = model_.dim;
     std::vector<std::uint8_t> remove(n, 0);
     label nRemove = 0, nInside = 0, nThrough = 0;
+    std::vector<keyedTerm> events;          // mass-counter increments, applied in id order
     for (std::size_t i = 0; i < n; ++i)
     {
         // fluid and outlet buffers move freely; inlet buffers are prescribed
@@ -810,7 +931,7 @@ void sphSolver::afterStep()
             }
         }
         if (!std::isfinite(P_.x[i] + P_.y[i] + P_.z[i])) remove[i] = 1;
-        if (remove[i]) counters_.lost[P_.phase[i]] += P_.m[i];
+        if (remove[i]) events.push_back({P_.id[i], P_.phase[i], evLost, P_.m[i]});
         nRemove += remove[i];
         if (!remove[i] && P_.kind[i] == fluidKind && i < nearWall_.size() && nearWall_[i])
         {
@@ -821,12 +942,23 @@ void sphSolver::afterStep()
             if (depth > 0.5*model_.dx) ++nThrough;
         }
     }
+    {
+        std::vector<long long> c{nRemove, nInside, nThrough};
+        Pstream::reduceSum(c);
+        nRemove = label(c[0]); nInside = label(c[1]); nThrough = label(c[2]);
+    }
     stats_.nInsideWalls = nInside;
     stats_.nThroughWallLayer = nThrough;
     stats_.nWallCrossingsTotal += nInside;
     stats_.nThroughWallLayerTotal += nThrough;
     stats_.nEscapedTotal += nRemove;
-    if (hasBuffers_) openBoundaryEvents(remove);   // may append particles and mark deletions
+    if (hasBuffers_) openBoundaryEvents(remove, events);   // may append particles and mark deletions
+    else
+    {
+        std::vector<scalar> lost(model_.phases.size(), 0);
+        orderedSum(events, lost);
+        for (std::size_t k = 0; k < lost.size(); ++k) counters_.lost[k] += lost[k];
+    }
     std::size_t nDel = 0;
     for (std::uint8_t r : remove) nDel += r;
     if (nDel)
@@ -840,7 +972,7 @@ void sphSolver::afterStep()
     }
 }
 
-void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
+void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove, std::vector<keyedTerm>& events)
 {
     // After the corrector, at the new positions:
     //   inlet buffer with s >= 0           -> fluid; a new buffer particle (new id)
@@ -850,11 +982,13 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
     //   outlet buffer back upstream (s < 0)   -> fluid (one that drifts sideways
     //                                         past the footprint stays a buffer
     //                                         particle: it would be inside a wall)
-    // Serial, in index order, with the new particles created in (patch, id) order:
-    // the same in every run and with any number of threads.
+    // The mass counters take the events of all ranks in (id, event) order, and
+    // the new particles get their ids in (patch, id) order of the crossings of
+    // all ranks: the same in every run, with any number of threads or ranks.
     const auto& obs = model_.openBoundaries;
     const int nW = int(model_.walls.size());
     const std::size_t n = P_.nOwned;
+    const std::size_t nPh = model_.phases.size();
     const scalar tol = 1e-9*model_.dx;
     std::vector<std::uint32_t> crossed;
     label backflow = 0;
@@ -883,7 +1017,7 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
                 {
                     P_.kind[i] = outletKind;
                     P_.patch[i] = nW + int(o);
-                    counters_.toOutlet[o][P_.phase[i]] += P_.m[i];
+                    events.push_back({P_.id[i], std::int32_t(o*nPh) + P_.phase[i], evToOutlet, P_.m[i]});
                     break;
                 }
             }
@@ -896,26 +1030,47 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
             if (s >= ob.depth)
             {
                 remove[i] = 1;
-                counters_.out[o][P_.phase[i]] += P_.m[i];
+                events.push_back({P_.id[i], std::int32_t(o*nPh) + P_.phase[i], evOut, P_.m[i]});
             }
             else if (s < 0)
             {
                 P_.kind[i] = fluidKind;
-                counters_.toOutlet[o][P_.phase[i]] -= P_.m[i];
+                events.push_back({P_.id[i], std::int32_t(o*nPh) + P_.phase[i], evToOutlet, -P_.m[i]});
             }
         }
     }
-    stats_.nInletBackflow = backflow;
-    std::sort(crossed.begin(), crossed.end(), [&](std::uint32_t a, std::uint32_t b)
-    { return P_.patch[a] != P_.patch[b] ? P_.patch[a] < P_.patch[b] : P_.id[a] < P_.id[b]; });
+    stats_.nInletBackflow = label(Pstream::reduceSum((long long)backflow));
+    for (std::uint32_t i : crossed)
+        events.push_back({P_.id[i], std::int32_t((P_.patch[i] - nW)*nPh) + P_.phase[i], evIn, P_.m[i]});
+    // every rank's events, in (id, event) order
+    const std::vector<keyedTerm> all = Pstream::allGather(events);
+    std::vector<const keyedTerm*> order(all.size());
+    for (std::size_t k = 0; k < all.size(); ++k) order[k] = &all[k];
+    std::sort(order.begin(), order.end(), [](const keyedTerm* a, const keyedTerm* b)
+    { return a->id != b->id ? a->id < b->id : a->type < b->type; });
+    std::vector<std::pair<std::int32_t, label>> crossings;   // (patch, id) of all ranks
+    for (const keyedTerm* e : order)
+    {
+        const std::size_t o = std::size_t(e->bin)/nPh, ph = std::size_t(e->bin)%nPh;
+        if (e->type == evLost) counters_.lost[std::size_t(e->bin)] += e->v;
+        else if (e->type == evToOutlet) counters_.toOutlet[o][ph] += e->v;
+        else if (e->type == evOut) counters_.out[o][ph] += e->v;
+        else
+        {
+            counters_.in[o][ph] += e->v;
+            crossings.push_back({std::int32_t(o), e->id});
+        }
+    }
+    std::sort(crossings.begin(), crossings.end());
     for (std::uint32_t i : crossed)
     {
         const int o = P_.patch[i] - nW;
         const auto& ob = obs[o];
-        counters_.in[o][P_.phase[i]] += P_.m[i];
+        const std::size_t k = std::size_t(std::lower_bound(crossings.begin(), crossings.end(),
+                                                           std::make_pair(std::int32_t(o), P_.id[i])) - crossings.begin());
         const std::size_t j = P_.appendCopy(i);
         P_.kind[i] = fluidKind;            // keeps id, phase, velocity, density; patch tags its origin
-        P_.id[j] = nextId_++;
+        P_.id[j] = nextId_ + label(k);
         Vec3 r(P_.x[j], P_.y[j], P_.z[j]);
         do r -= ob.depth*ob.fp.normal; while (ob.fp.s(r) >= 0);
         P_.x[j] = r.x; P_.y[j] = r.y; P_.z[j] = r.z;
@@ -924,6 +1079,7 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove)
         P_.ax[j] = P_.ay[j] = P_.az[j] = 0;
         P_.drho[j] = 0;
     }
+    nextId_ += label(crossings.size());
     P_.nOwned = P_.size();
 }
 
@@ -952,16 +1108,34 @@ void sphSolver::computeStatistics()
         minR = std::min(minR, rr);
         maxR = std::max(maxR, rr);
     }
-    stats_.nFluid = nF; stats_.nWall = nW; stats_.nNonFinite = nBad;
-    stats_.nInletBuffer = nIn; stats_.nOutletBuffer = nOut;
     const std::size_t nPh = model_.phases.size();
-    stats_.nStranded.assign(nPh, 0);
-    stats_.nOfPhase.assign(nPh, 0);
+    std::vector<long long> cnt(7 + 2*nPh, 0);
+    cnt[0] = nF; cnt[1] = nW; cnt[2] = nBad; cnt[3] = nIn; cnt[4] = nOut;
+    cnt[5] = stats_.nGhost; cnt[6] = (long long)stats_.nPairs;
     for (std::size_t i = 0; i < n; ++i)
     {
         if (P_.kind[i] != fluidKind) continue;
-        ++stats_.nOfPhase[P_.phase[i]];
-        if (i < stranded_.size() && stranded_[i]) ++stats_.nStranded[P_.phase[i]];
+        ++cnt[7 + P_.phase[i]];
+        if (i < stranded_.size() && stranded_[i]) ++cnt[7 + nPh + P_.phase[i]];
+    }
+    // over all ranks: counts exactly, extrema exactly, the kinetic energy (a
+    // logged figure) in MPI's order
+    Pstream::reduceSum(cnt);
+    std::vector<double> ext{maxU2, maxA2, maxR, maxMa, -minR};
+    Pstream::reduceMax(ext);
+    maxU2 = ext[0]; maxA2 = ext[1]; maxR = ext[2]; maxMa = ext[3]; minR = -ext[4];
+    ke = Pstream::reduceSumLog(ke);
+    nF = label(cnt[0]);
+    stats_.nFluid = nF; stats_.nWall = label(cnt[1]); stats_.nNonFinite = label(cnt[2]);
+    stats_.nInletBuffer = label(cnt[3]); stats_.nOutletBuffer = label(cnt[4]);
+    stats_.nGhost = label(cnt[5]); stats_.nPairs = std::size_t(cnt[6]);
+    stats_.nRemoteGhosts = label(Pstream::reduceSum((long long)stats_.nRemoteGhosts));
+    stats_.nStranded.assign(nPh, 0);
+    stats_.nOfPhase.assign(nPh, 0);
+    for (std::size_t k = 0; k < nPh; ++k)
+    {
+        stats_.nOfPhase[k] = label(cnt[7 + k]);
+        stats_.nStranded[k] = label(cnt[7 + nPh + k]);
     }
     stats_.maxU = std::sqrt(maxU2); stats_.maxA = std::sqrt(maxA2);
     stats_.kineticEnergy = ke;
@@ -971,11 +1145,12 @@ void sphSolver::computeStatistics()
 
 label sphSolver::fastestParticle() const
 {
-    for (std::size_t i = 0; i < P_.nOwned; ++i)
+    label found = -1;
+    for (std::size_t i = 0; i < P_.nOwned && found < 0; ++i)
         if (P_.kind[i] == fluidKind
             && std::sqrt(P_.ux[i]*P_.ux[i] + P_.uy[i]*P_.uy[i] + P_.uz[i]*P_.uz[i])/cOf_[P_.phase[i]] == stats_.maxMach)
-            return P_.id[i];
-    return -1;
+            found = P_.id[i];
+    return label(Pstream::reduceMax(double(found)));
 }
 
 void sphSolver::checkStability(scalar dtStable, scalar dtReference, const std::string& lastWrite) const

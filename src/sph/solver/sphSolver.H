@@ -56,6 +56,9 @@ struct stepStatistics
     //- per phase: particles with fluid neighbours but none of their own phase
     //  (stranded in another phase: phase penetration), and the phase's count
     std::vector<label> nStranded, nOfPhase;
+    // parallel runs: ghosts from other ranks, and mirror points of this rank's
+    // buffers evaluated by another rank (totals over the ranks)
+    label nRemoteGhosts = 0, nMirrorRequests = 0;
 };
 
 //- Mass through the open boundaries, cumulative since the solver was created:
@@ -114,6 +117,12 @@ public:
     Vec3 colourGradient(std::size_t i) const { return Vec3(gcx_[i], gcy_[i], gcz_[i]); }
     const std::vector<scalar>& interfaceDistance() const { return dist_; }
     const cellList& cells() const { return cells_; }
+
+    //- Parallel runs: every rank's subdomain box (rank order; from the
+    //  decomposition). Particles outside this rank's box migrate at the next
+    //  evaluation. Results do not depend on the boxes (canonical order, exact
+    //  or id-ordered reductions), so a rebalance changes no bit of the state.
+    void setDecomposition(const std::vector<Vec3>& boxMin, const std::vector<Vec3>& boxMax);
     std::size_t bytesPerParticle() const;
 
     //- Blow-up detection after a step: NaN/inf states, Mach above blowUp.maxMach,
@@ -174,7 +183,8 @@ private:
     template<class K, int D> void bufferPass(const boundKernel<K, D>& kern);
     void predictBuffers(scalar dt);
     void correctBuffers(scalar dt);
-    void openBoundaryEvents(std::vector<std::uint8_t>& remove);
+    struct keyedTerm;
+    void openBoundaryEvents(std::vector<std::uint8_t>& remove, std::vector<keyedTerm>& events);
     bool hasBuffers_ = false;
     scalar time_ = 0, stageTime_ = 0;
     label nextId_ = 0;
@@ -183,7 +193,17 @@ private:
     openBoundaryCounters counters_;
     std::vector<scalar> inletScale_;
     scalar inletFactor(const openBoundaryPatch& ob, scalar t) const;   // ramp(t) x inletScale
-    label fastestParticle() const;                 // id of the particle at stats_.maxMach                              // periodic wrap, escapes, wall check
+    label fastestParticle() const;                 // id of the particle at stats_.maxMach (any rank)
+    //- One term of a sum that feeds back into the state: added on every rank
+    //  in (id, bin) order after a gather, so the result does not depend on the
+    //  particles' order or the rank count
+    struct keyedTerm { label id; std::int32_t bin, type; double v; };
+    enum : std::int32_t { evLost = 0, evToOutlet = 1, evOut = 2, evIn = 3 };
+    static void orderedSum(std::vector<keyedTerm>& terms, std::vector<scalar>& sums);
+    //- The mirror-point sums at xm (openBoundary::mirrorSums), extrapolated by d
+    template<class K, int D>
+    bool mirrorValues(const boundKernel<K, D>& kern, const Vec3& xm, const scalar (&d)[3], int nf,
+                      bool firstOrder, scalar (&out)[4]) const;
     void computeStatistics();
 };
 

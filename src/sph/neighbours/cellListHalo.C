@@ -1,0 +1,67 @@
+// sph4foam: the parallel part of cellList: migration of owned particles and
+// the forward update of remote ghosts (one message per neighbour rank).
+#include "cellList.H"
+#include "Pstream.H"
+
+#include <cstring>
+
+namespace sph
+{
+
+std::size_t cellList::migrate(particleFields& P)
+{
+    const std::size_t n = P.nOwned;
+    std::vector<std::vector<char>> send(boxMin_.size());
+    std::vector<std::uint32_t> keep;
+    keep.reserve(n);
+    std::size_t nSent = 0;
+    const Vec3 zero(0, 0, 0);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const bool mine = inDilatedBox(me_, P.xp[i], P.yp[i], P.zp[i], 0);
+        const int q = mine ? me_ : ownerOf(P.xp[i], P.yp[i], P.zp[i]);
+        if (q == me_) { keep.push_back(std::uint32_t(i)); continue; }
+        P.pack(i, zero, send[q]);
+        ++nSent;
+    }
+    if (nSent)
+    {
+        P.permute(keep);
+        P.resize(keep.size());
+    }
+    P.nOwned = P.size();
+    const std::vector<std::vector<char>> recv = Pstream::allToAllBytes(send);
+    for (int q = 0; q < int(recv.size()); ++q)
+        if (q != me_ && !recv[q].empty()) P.unpackAppend(recv[q]);
+    P.nOwned = P.size();
+    return nSent;
+}
+
+void cellList::updateRemote(std::initializer_list<std::vector<scalar>*> fields)
+{
+    const std::size_t nf = fields.size(), nq = remoteProcs_.size();
+    std::vector<std::vector<char>> send(nq), recv(nq);
+    for (std::size_t k = 0; k < nq; ++k)
+    {
+        const auto& list = remoteSend_[k];
+        send[k].resize(list.size()*nf*sizeof(scalar));
+        scalar* q = reinterpret_cast<scalar*>(send[k].data());
+        for (std::uint32_t s : list)
+            for (std::vector<scalar>* f : fields) *q++ = (*f)[s];
+        recv[k].resize(remoteRecvCount_[k]*nf*sizeof(scalar));
+    }
+    Pstream::exchangeBytes(remoteProcs_, send, recv, 72);
+    for (std::size_t k = 0; k < nq; ++k)
+    {
+        const scalar* q = reinterpret_cast<const scalar*>(recv[k].data());
+        const std::size_t o = remoteRecvOffset_[k];
+        for (std::size_t g = 0; g < remoteRecvCount_[k]; ++g)
+            for (std::vector<scalar>* f : fields)
+            {
+                if (f->size() < o + g + 1) f->resize(o + g + 1);
+                (*f)[o + g] = *q++;
+            }
+    }
+}
+
+} // namespace sph

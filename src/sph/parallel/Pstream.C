@@ -1,0 +1,227 @@
+#include "Pstream.H"
+#include "error.H"
+
+#include <mpi.h>
+#include <chrono>
+#include <numeric>
+
+namespace sph
+{
+
+bool Pstream::parRun_ = false;
+int Pstream::rank_ = 0;
+int Pstream::size_ = 1;
+long long Pstream::bytesSent_ = 0;
+double Pstream::commSeconds_ = 0;
+
+namespace
+{
+struct commTimer
+{
+    double& acc;
+    double t0 = MPI_Wtime();
+    explicit commTimer(double& a) : acc(a) {}
+    ~commTimer() { acc += MPI_Wtime() - t0; }
+};
+void check(int rc, const char* what)
+{
+    if (rc != MPI_SUCCESS) fatalError(std::string("MPI call failed: ") + what, "Pstream");
+}
+}
+
+void Pstream::init(int& argc, char**& argv)
+{
+    int provided = 0;
+    check(MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+    if (provided < MPI_THREAD_FUNNELED)
+        fatalError("the MPI library does not provide MPI_THREAD_FUNNELED (needed with OpenMP threads)", "Pstream");
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    parRun_ = true;
+}
+
+void Pstream::finalize()
+{
+    if (parRun_) MPI_Finalize();
+    parRun_ = false;
+}
+
+void Pstream::abort(int code)
+{
+    if (parRun_) MPI_Abort(MPI_COMM_WORLD, code);
+    std::exit(code);
+}
+
+void Pstream::barrier()
+{
+    if (parRun_) { commTimer t(commSeconds_); MPI_Barrier(MPI_COMM_WORLD); }
+}
+
+double Pstream::reduceMax(double v)
+{
+    if (!parRun_) return v;
+    commTimer t(commSeconds_);
+    double r;
+    MPI_Allreduce(&v, &r, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    return r;
+}
+
+double Pstream::reduceMin(double v)
+{
+    if (!parRun_) return v;
+    commTimer t(commSeconds_);
+    double r;
+    MPI_Allreduce(&v, &r, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    return r;
+}
+
+long long Pstream::reduceSum(long long v)
+{
+    if (!parRun_) return v;
+    commTimer t(commSeconds_);
+    long long r;
+    MPI_Allreduce(&v, &r, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+    return r;
+}
+
+void Pstream::reduceSum(std::vector<long long>& v)
+{
+    if (!parRun_ || v.empty()) return;
+    commTimer t(commSeconds_);
+    MPI_Allreduce(MPI_IN_PLACE, v.data(), int(v.size()), MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+}
+
+void Pstream::reduceMax(std::vector<double>& v)
+{
+    if (!parRun_ || v.empty()) return;
+    commTimer t(commSeconds_);
+    MPI_Allreduce(MPI_IN_PLACE, v.data(), int(v.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+}
+
+double Pstream::reduceSumLog(double v)
+{
+    if (!parRun_) return v;
+    commTimer t(commSeconds_);
+    double r;
+    MPI_Allreduce(&v, &r, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    return r;
+}
+
+std::vector<char> Pstream::allGatherBytes(const std::vector<char>& mine, std::vector<long long>* counts)
+{
+    if (!parRun_)
+    {
+        if (counts) counts->assign(1, (long long)mine.size());
+        return mine;
+    }
+    commTimer t(commSeconds_);
+    long long n = (long long)mine.size();
+    std::vector<long long> c(size_);
+    MPI_Allgather(&n, 1, MPI_LONG_LONG, c.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD);
+    std::vector<int> ci(size_), di(size_);
+    long long total = 0;
+    for (int r = 0; r < size_; ++r)
+    {
+        if (total + c[r] > (long long)(2147483647))
+            fatalError("a gather exceeds 2 GiB (MPI int counts)", "Pstream::allGatherBytes");
+        ci[r] = int(c[r]); di[r] = int(total); total += c[r];
+    }
+    std::vector<char> all(total);
+    MPI_Allgatherv(mine.data(), int(n), MPI_BYTE, all.data(), ci.data(), di.data(), MPI_BYTE, MPI_COMM_WORLD);
+    bytesSent_ += n*(size_ - 1);
+    if (counts) *counts = c;
+    return all;
+}
+
+std::vector<char> Pstream::gatherBytes(const std::vector<char>& mine, std::vector<long long>* counts)
+{
+    if (!parRun_)
+    {
+        if (counts) counts->assign(1, (long long)mine.size());
+        return mine;
+    }
+    commTimer t(commSeconds_);
+    long long n = (long long)mine.size();
+    std::vector<long long> c(size_);
+    MPI_Gather(&n, 1, MPI_LONG_LONG, c.data(), 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+    std::vector<int> ci(size_), di(size_);
+    long long total = 0;
+    if (rank_ == 0)
+        for (int r = 0; r < size_; ++r)
+        {
+            if (total + c[r] > (long long)(2147483647))
+                fatalError("a gather exceeds 2 GiB (MPI int counts)", "Pstream::gatherBytes");
+            ci[r] = int(c[r]); di[r] = int(total); total += c[r];
+        }
+    std::vector<char> all(rank_ == 0 ? total : 0);
+    MPI_Gatherv(mine.data(), int(n), MPI_BYTE, all.data(), ci.data(), di.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
+    if (rank_ != 0) bytesSent_ += n;
+    if (counts) *counts = c;
+    return all;
+}
+
+std::vector<std::vector<char>> Pstream::allToAllBytes(const std::vector<std::vector<char>>& send)
+{
+    if (!parRun_) return {send.at(0)};
+    commTimer t(commSeconds_);
+    std::vector<long long> sc(size_), rc(size_);
+    for (int q = 0; q < size_; ++q) sc[q] = (long long)send[q].size();
+    MPI_Alltoall(sc.data(), 1, MPI_LONG_LONG, rc.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD);
+    std::vector<std::vector<char>> recv(size_);
+    std::vector<MPI_Request> req;
+    req.reserve(2*size_);
+    for (int q = 0; q < size_; ++q)
+    {
+        recv[q].resize(rc[q]);
+        if (q == rank_) { recv[q] = send[q]; continue; }
+        if (rc[q] > 0)
+        {
+            req.emplace_back();
+            MPI_Irecv(recv[q].data(), int(rc[q]), MPI_BYTE, q, 71, MPI_COMM_WORLD, &req.back());
+        }
+    }
+    for (int q = 0; q < size_; ++q)
+        if (q != rank_ && sc[q] > 0)
+        {
+            req.emplace_back();
+            MPI_Isend(send[q].data(), int(sc[q]), MPI_BYTE, q, 71, MPI_COMM_WORLD, &req.back());
+            bytesSent_ += sc[q];
+        }
+    MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+    return recv;
+}
+
+void Pstream::exchangeBytes(const std::vector<int>& procs, const std::vector<std::vector<char>>& send,
+                            std::vector<std::vector<char>>& recv, int tag)
+{
+    if (!parRun_ || procs.empty()) return;
+    commTimer t(commSeconds_);
+    std::vector<MPI_Request> req;
+    req.reserve(2*procs.size());
+    for (std::size_t k = 0; k < procs.size(); ++k)
+        if (!recv[k].empty())
+        {
+            req.emplace_back();
+            MPI_Irecv(recv[k].data(), int(recv[k].size()), MPI_BYTE, procs[k], tag, MPI_COMM_WORLD, &req.back());
+        }
+    for (std::size_t k = 0; k < procs.size(); ++k)
+        if (!send[k].empty())
+        {
+            req.emplace_back();
+            MPI_Isend(send[k].data(), int(send[k].size()), MPI_BYTE, procs[k], tag, MPI_COMM_WORLD, &req.back());
+            bytesSent_ += (long long)send[k].size();
+        }
+    MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+}
+
+void Pstream::broadcastBytes(std::vector<char>& buf)
+{
+    if (!parRun_) return;
+    commTimer t(commSeconds_);
+    long long n = (long long)buf.size();
+    MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+    buf.resize(n);
+    MPI_Bcast(buf.data(), int(n), MPI_BYTE, 0, MPI_COMM_WORLD);
+}
+
+} // namespace sph

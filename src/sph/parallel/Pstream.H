@@ -1,0 +1,107 @@
+/*---------------------------------------------------------------------------*\
+  sph4foam: the one door to MPI (named after OpenFOAM's Pstream).
+
+Description
+    A run is serial (no MPI_Init: every call below is the identity) or parallel
+    (sphFoam -parallel under mpirun: MPI_COMM_WORLD, MPI_THREAD_FUNNELED, so
+    only the master thread calls MPI, between the OpenMP loops).
+
+    Only byte-level primitives live here; the solver's exchanges (halo,
+    migration, mirror-point queries, ordered reductions) are built on them.
+    Reductions of doubles by sum are NOT order-free in MPI (the algorithm
+    depends on the rank count): they are used for logged figures only. Every
+    sum that feeds back into the state is gathered and added in a fixed
+    (particle id) order instead, so that serial and parallel runs agree bit
+    for bit (see docs/design/mpi.md).
+\*---------------------------------------------------------------------------*/
+#pragma once
+
+#include "primitives.H"
+
+#include <cstring>
+#include <type_traits>
+#include <vector>
+
+namespace sph
+{
+
+class Pstream
+{
+public:
+    //- Start MPI (sphFoam -parallel); without it the run is serial
+    static void init(int& argc, char**& argv);
+    static void finalize();
+    [[noreturn]] static void abort(int code);
+
+    static bool parRun() { return parRun_; }
+    static int myProcNo() { return rank_; }
+    static int nProcs() { return size_; }
+    static bool master() { return rank_ == 0; }
+
+    static void barrier();
+
+    // exact reductions (any order gives the same result)
+    static double reduceMax(double v);
+    static double reduceMin(double v);
+    static long long reduceSum(long long v);
+    static void reduceSum(std::vector<long long>& v);
+    static void reduceMax(std::vector<double>& v);
+    //- Sum of doubles in MPI's order: for logged figures only (not bitwise across rank counts)
+    static double reduceSumLog(double v);
+
+    //- Every rank's bytes, concatenated in rank order; counts[r] bytes of rank r
+    static std::vector<char> allGatherBytes(const std::vector<char>& mine, std::vector<long long>* counts = nullptr);
+    //- The master receives every rank's bytes in rank order (others get nothing)
+    static std::vector<char> gatherBytes(const std::vector<char>& mine, std::vector<long long>* counts = nullptr);
+    //- send[q] goes to rank q; returns what each rank sent to this one
+    static std::vector<std::vector<char>> allToAllBytes(const std::vector<std::vector<char>>& send);
+    //- Point to point with known sizes: send[k] to procs[k], recv[k] (pre-sized) from procs[k]
+    static void exchangeBytes(const std::vector<int>& procs, const std::vector<std::vector<char>>& send,
+                              std::vector<std::vector<char>>& recv, int tag);
+    static void broadcastBytes(std::vector<char>& buf);
+
+    //- Typed gathers of trivially copyable records
+    template<class T>
+    static std::vector<T> allGather(const std::vector<T>& mine)
+    {
+        static_assert(std::is_trivially_copyable_v<T>);
+        if (!parRun_) return mine;
+        std::vector<char> b(mine.size()*sizeof(T));
+        if (!b.empty()) std::memcpy(b.data(), mine.data(), b.size());
+        const std::vector<char> all = allGatherBytes(b);
+        std::vector<T> out(all.size()/sizeof(T));
+        if (!all.empty()) std::memcpy(out.data(), all.data(), all.size());
+        return out;
+    }
+
+    //- Bytes sent by this rank through Pstream since the last reset (halo,
+    //  migration, queries, gathers): the benchmark's figure
+    static long long bytesSent() { return bytesSent_; }
+    static double commSeconds() { return commSeconds_; }
+    static void resetCounters() { bytesSent_ = 0; commSeconds_ = 0; }
+
+private:
+    static bool parRun_;
+    static int rank_, size_;
+    static long long bytesSent_;
+    static double commSeconds_;
+};
+
+//- Append the bytes of trivially copyable values to a buffer, and read them back
+template<class T>
+inline void putBytes(std::vector<char>& b, const T& v)
+{
+    const std::size_t o = b.size();
+    b.resize(o + sizeof(T));
+    std::memcpy(b.data() + o, &v, sizeof(T));
+}
+template<class T>
+inline T getBytes(const char*& p)
+{
+    T v;
+    std::memcpy(&v, p, sizeof(T));
+    p += sizeof(T);
+    return v;
+}
+
+} // namespace sph
