@@ -52,3 +52,28 @@ def copy_case(src: Path, dst: Path) -> Path:
 
 def write(case: Path, rel: str, text: str) -> None:
     (Path(case) / rel).write_text(text)
+
+
+MPIRUN_FLAGS = ["--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "--mca", "mpi_yield_when_idle", "1"]
+
+
+def run_parallel(name: str, case: Path, np: int, *args, threads: int = 1, check: bool = True,
+                 timeout: float = 600) -> str:
+    """mpirun -np N <app> -parallel -case <case>; a missing mpirun is a failure, not a skip.
+
+    Ranks yield when idle (3 ranks on 2 cores would otherwise busy-poll each other),
+    and the shared-memory transport copies without ptrace (containers forbid it)."""
+    mpirun = shutil.which("mpirun")
+    assert mpirun, "mpirun missing: bin/setup installs openmpi-bin"
+    e = env(threads, OMPI_MCA_btl_vader_single_copy_mechanism="none", OMPI_MCA_rmaps_base_oversubscribe="1")
+    cmd = [mpirun, *MPIRUN_FLAGS, "-x", f"OMP_NUM_THREADS={threads}", "-np", str(np),
+           str(app(name)), "-parallel", "-case", str(case), *args]
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=e, timeout=timeout)
+    out = proc.stdout + proc.stderr
+    (Path(case) / f"log.{name}").write_text(out)
+    if check:
+        tail = "\n".join(out.splitlines()[-40:])
+        assert proc.returncode == 0, f"{name} -parallel -np {np} failed ({proc.returncode}) on {case}:\n{tail}"
+        assert "FOAM FATAL" not in out, f"{name} reported a fatal error on {case}:\n{tail}"
+        assert any(line.strip() == "End" for line in out.splitlines()), f"{name} did not reach End:\n{tail}"
+    return out

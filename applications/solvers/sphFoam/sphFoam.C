@@ -454,7 +454,7 @@ int main(int argc, char** argv)
                               << "), halo ghosts " << s.nRemoteGhosts << " (all ranks), sent per step "
                               << mx[2]/1e6 << " MB (max rank), communication " << 100*mx[3]
                               << " % of the time (max rank)";
-                    if (!model.openBoundaries.empty()) std::cout << ", mirror requests " << s.nMirrorRequests;
+                    if (!model.openBoundaries.empty()) std::cout << ", mirror requests " << s.nMirrorRequestsTotal << " (total)";
                     std::cout << ", rebalances " << nBalances << "\n";
                     bytesAtLog = bytes; commAtLog = comm; wallAtLog = wall; stepsAtLog = steps;
                 }

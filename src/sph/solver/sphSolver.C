@@ -710,6 +710,7 @@ void sphSolver::bufferPass(const boundKernel<K, D>& kern)
         }
     }
     stats_.nMirrorRequests = label(Pstream::reduceSum((long long)nRequests));
+    stats_.nMirrorRequestsTotal += stats_.nMirrorRequests;
 
     #pragma omp parallel for schedule(dynamic, 64)
     for (std::size_t b = 0; b < n; ++b)

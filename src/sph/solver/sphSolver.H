@@ -58,7 +58,7 @@ struct stepStatistics
     std::vector<label> nStranded, nOfPhase;
     // parallel runs: ghosts from other ranks, and mirror points of this rank's
     // buffers evaluated by another rank (totals over the ranks)
-    label nRemoteGhosts = 0, nMirrorRequests = 0;
+    label nRemoteGhosts = 0, nMirrorRequests = 0, nMirrorRequestsTotal = 0;
 };
 
 //- Mass through the open boundaries, cumulative since the solver was created:

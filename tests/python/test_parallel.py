@@ -1,0 +1,225 @@
+"""Parallel runs (mpirun -np 2 and 3) equal the serial run bit for bit.
+
+Why bitwise, not a tolerance: every number the solver computes is a function of
+the particle set, not of the arrays' order, the ranks or the boxes. The neighbour
+sums run in one canonical order, (cell, id) of the neighbour, over owned and
+ghost particles alike; r^2 has one formula (fused multiply-adds) wherever a pair
+falls; the density sums use fixed lanes; sums that feed back (outlet reference
+velocities, inlet scaling, mass counters) are gathered and added in id order;
+new ids are handed out in (patch, id) order of all ranks' crossings. So a
+missing or stale halo field shows as a difference, instead of hiding inside a
+tolerance that SPH's chaotic growth of round-off would force to be loose.
+
+Each case runs at least 100 steps (asserted from the log). Comparisons sort by id
+and check every point array, the points, nextId and boundaryState.
+"""
+
+import re
+import shutil
+
+import h5py
+import numpy as np
+import pytest
+
+from sph4foam.particles import read_particles, time_series
+from sphcase import TUTORIALS, copy_case, run, run_parallel, write
+
+
+def _by_id(path):
+    p = read_particles(path)
+    order = np.argsort(p["point_data"]["id"], kind="stable")
+    out = {"points": p["points"][order]}
+    out.update({k: v[order] for k, v in p["point_data"].items()})
+    with h5py.File(path, "r") as f:
+        g = f["sph4foam"]
+        out["nextId"] = np.asarray(g.attrs["nextId"])
+        out["boundaryState"] = np.asarray(g.attrs.get("boundaryState", []))
+    return out, p["time"]
+
+
+def assert_same(a_path, b_path):
+    a, ta = _by_id(a_path)
+    b, tb = _by_id(b_path)
+    assert ta == tb
+    assert a.keys() == b.keys()
+    for k in a:
+        assert a[k].shape == b[k].shape, f"{k}: {a[k].shape} vs {b[k].shape}"
+        assert np.array_equal(a[k], b[k]), f"{k} differs: max |diff| {np.max(np.abs(a[k] - b[k]))}"
+
+
+def steps(log):
+    return int(re.findall(r"Run summary: (\d+) steps", log)[-1])
+
+
+def decompose_dict(case, n, method="simple", coeffs="", balance=""):
+    write(case, "system/decomposeParDict",
+          "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n"
+          f"numberOfSubdomains {n};\nmethod {method};\n{coeffs}\n{balance}\n")
+
+
+def _dambreak(tmp_path, name, end=0.03):
+    root = tmp_path / name
+    root.mkdir()
+    shutil.copytree(TUTORIALS / "damBreak" / "common", root / "common")
+    case = copy_case(TUTORIALS / "damBreak" / "freeSurface", root / "freeSurface")
+    geo = (root / "common" / "damBreakGeometry").read_text()
+    (root / "common" / "damBreakGeometry").write_text(geo.replace("spacing         0.00142875;",
+                                                                  "spacing         0.005715;"))
+    write(case, "system/controlDict.quick", f"endTime {end}; writeInterval 0.01;\n")
+    run("sphSetParticles", case)
+    return case
+
+
+def _clone(case, name):
+    dst = case.parent.parent / name / case.name
+    shutil.copytree(case.parent, dst.parent)
+    for t, p in time_series(dst):
+        if t > 0:
+            shutil.rmtree(p.parent)
+    return dst
+
+
+def test_dambreak_serial_equals_np2_and_np3_with_load_balancing(tmp_path):
+    serial = _dambreak(tmp_path, "serial")
+    log = run("sphFoam", serial)
+    assert steps(log) >= 100
+    p2 = _clone(serial, "np2")
+    decompose_dict(p2, 2, "simple", "simpleCoeffs { n (2 1 1); delta 0.001; }")
+    log2 = run_parallel("sphFoam", p2, 2)
+    assert "Ranks: 2" in log2 and "halo ghosts" in log2
+    p3 = _clone(serial, "np3")
+    decompose_dict(p3, 3, "rcb", balance="loadBalancing { enabled yes; maxImbalance 1.01; minInterval 10; }")
+    log3 = run_parallel("sphFoam", p3, 3)
+    assert len(re.findall(r"Load balancing at step \d+", log3)) >= 2, "the rebalance was not provoked"
+    for t in ("0.01", "0.02", "0.03"):
+        assert_same(serial / t / "particles.hdf", p2 / t / "particles.hdf")
+        assert_same(serial / t / "particles.hdf", p3 / t / "particles.hdf")
+
+
+def test_multiphase_periodic_np2_along_the_period(tmp_path):
+    case = copy_case(TUTORIALS / "poiseuille" / "channel", tmp_path / "serial" / "channel")
+    write(case, "system/resolution", "spacing 1e-4;\n")
+    write(case, "system/controlDict.quick", "endTime 0.08; writeInterval 0.04;\n")
+    run("sphSetParticles", case)
+    assert steps(run("sphFoam", case)) >= 100
+    par = _clone(case, "np2")
+    decompose_dict(par, 2, "simple", "simpleCoeffs { n (2 1 1); delta 0.001; }")
+    log = run_parallel("sphFoam", par, 2)
+    assert "halo ghosts" in log
+    assert_same(case / "0.08" / "particles.hdf", par / "0.08" / "particles.hdf")
+
+
+def test_surface_tension_np3(tmp_path):
+    """CSF: colour gradient, two smoothing passes, normals and curvature across ranks."""
+    case = copy_case(TUTORIALS / "squareDroplet" / "2D", tmp_path / "serial" / "N25")
+    write(case, "system/resolution", "spacing 0.04;\n")
+    write(case, "system/controlDict.quick", "endTime 0.06; writeInterval 0.03;\n")
+    run("sphSetParticles", case)
+    assert steps(run("sphFoam", case)) >= 100
+    par = _clone(case, "np3")
+    decompose_dict(par, 3, "simple", "simpleCoeffs { n (3 1 1); delta 0.001; }")
+    run_parallel("sphFoam", par, 3)
+    for t in ("0.03", "0.06"):
+        assert_same(case / t / "particles.hdf", par / t / "particles.hdf")
+
+
+def _channel(root):
+    case = copy_case(TUTORIALS / "channelInletOutlet" / "channel", root / "channel")
+    write(case, "system/parameters", "spacing 1e-4;\nUbar 0.01;\ninletProfile uniform;\n")
+    # 10 dx long (outlet marker at 1 mm), so that with 3 slabs the buffers' mirror
+    # points, up to two buffer depths from a buffer particle, lie on the next rank
+    d = (case / "system/sphSetParticlesDict").read_text()
+    d = d.replace("max         (0.0055 0.0015 0);", "max         (0.0015 0.0015 0);")
+    d = d.replace("centre (0.005 0.0005 0)", "centre (0.001 0.0005 0)")
+    assert "(0.0015 0.0015 0)" in d and "centre (0.001 " in d
+    (case / "system/sphSetParticlesDict").write_text(d)
+    c = (case / "system/controlDict").read_text()
+    c = re.sub(r"writeControl    runTime;\n\s*writeInterval   0.01;", "writeControl    timeStep;\n        writeInterval   5;", c)
+    (case / "system/controlDict").write_text(c)
+    write(case, "system/controlDict.quick", "endTime 0.06;\nwriteInterval 0.02;\n")
+    return case
+
+
+def test_inlet_outlet_np3_mirror_points_across_ranks(tmp_path):
+    """Buffers whose mirror point lies on another rank, new ids, outlet tiles, mass counters."""
+    case = _channel(tmp_path / "serial")
+    run("sphSetParticles", case)
+    log = run("sphFoam", case)
+    assert steps(log) >= 100
+    par = _clone(case, "np3")
+    decompose_dict(par, 3, "simple", "simpleCoeffs { n (3 1 1); delta 0.001; }")
+    logp = run_parallel("sphFoam", par, 3)
+    requests = [int(m) for m in re.findall(r"mirror requests (\d+) \(total\)", logp)]
+    assert requests and requests[-1] > 0, "no mirror point was evaluated on another rank"
+    for t in ("0.02", "0.04", "0.06"):
+        assert_same(case / t / "particles.hdf", par / t / "particles.hdf")
+    a, _ = _by_id(case / "0.06" / "particles.hdf")
+    assert a["nextId"] > a["id"].max() and len(np.unique(a["id"])) == len(a["id"])
+    flux = lambda c: next((c / "postProcessing").rglob("massFlow.dat")).read_text()
+    assert flux(case).splitlines()[:6] == flux(par).splitlines()[:6]
+    rows = lambda c: np.loadtxt(next((c / "postProcessing").rglob("massFlow.dat")))
+    fs, fp = rows(case), rows(par)
+    assert fs.shape == fp.shape
+    # in/out/lost rates come from bitwise-equal counters; M (a monitor summed in
+    # MPI's order) agrees to round-off
+    np.testing.assert_allclose(fp, fs, rtol=1e-12, atol=1e-18)
+
+
+def test_restart_on_another_rank_count(tmp_path):
+    """np 2 to t1, np 3 to t2, serial to t3: equal to the uninterrupted serial run."""
+    serial = _dambreak(tmp_path, "serial")
+    run("sphFoam", serial)
+    case = _clone(serial, "chain")
+    write(case, "system/controlDict.quick", "endTime 0.01; writeInterval 0.01;\n")
+    decompose_dict(case, 2, "simple", "simpleCoeffs { n (2 1 1); delta 0.001; }")
+    run_parallel("sphFoam", case, 2)
+    write(case, "system/controlDict.quick", "endTime 0.02; writeInterval 0.01;\n")
+    decompose_dict(case, 3, "rcb")
+    log = run_parallel("sphFoam", case, 3)
+    assert "Starting from time 0.01 " in log
+    write(case, "system/controlDict.quick", "endTime 0.03; writeInterval 0.01;\n")
+    log = run("sphFoam", case)
+    assert "Starting from time 0.02 " in log
+    for t in ("0.01", "0.02", "0.03"):
+        assert_same(serial / t / "particles.hdf", case / t / "particles.hdf")
+
+
+def test_start_from_sphDecomposePar(tmp_path):
+    serial = _dambreak(tmp_path, "serial", end=0.02)
+    run("sphFoam", serial)
+    case = _clone(serial, "decomposed")
+    decompose_dict(case, 3, "rcb")
+    run("sphDecomposePar", case)
+    shutil.rmtree(case / "0")                      # only the processor directories hold time 0
+    log = run_parallel("sphFoam", case, 3)
+    assert "processor directories" in log
+    assert_same(serial / "0.02" / "particles.hdf", case / "0.02" / "particles.hdf")
+
+
+def test_particle_order_is_not_state(tmp_path):
+    """Shuffling the start file's particles changes no bit of the result (serial)."""
+    serial = _dambreak(tmp_path, "serial", end=0.02)
+    run("sphFoam", serial)
+    case = _clone(serial, "shuffled")
+    f = case / "0" / "particles.hdf"
+    with h5py.File(f, "r+") as h:
+        pd = h["VTKHDF/PointData"]
+        perm = np.random.default_rng(1).permutation(pd["id"].shape[0])
+        for k in pd.keys():
+            pd[k][...] = pd[k][()][perm]
+        h["VTKHDF/Points"][...] = h["VTKHDF/Points"][()][perm]
+    run("sphFoam", case)
+    assert_same(serial / "0.02" / "particles.hdf", case / "0.02" / "particles.hdf")
+
+
+def test_parallel_errors(tmp_path):
+    case = _dambreak(tmp_path, "errors", end=0.01)
+    decompose_dict(case, 3, "rcb")
+    out = run_parallel("sphFoam", case, 2, check=False)
+    assert "FOAM FATAL" in out and "numberOfSubdomains 3 differs from the 2 MPI ranks" in out
+    assert "mpirun -np 3" in out and "decomposeParDict" in out
+    run("sphDecomposePar", case)
+    decompose_dict(case, 2, "rcb")
+    shutil.rmtree(case / "0")
+    out = run_parallel("sphFoam", case, 2, check=False)
+    assert "FOAM FATAL" in out and "decomposition into 3 processors" in out and "sphReconstructPar" in out
