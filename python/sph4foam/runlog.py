@@ -16,7 +16,7 @@ __all__ = ["run_cost", "cost_columns"]
 
 
 _SUMMARY = re.compile(r"Run summary: (\d+) steps, ([0-9.eE+-]+) particle-steps, ([0-9.eE+-]+) us per "
-                      r"particle-step per core \((\d+) threads?\)")
+                      r"particle-step per core \((?:\d+ ranks x )?(\d+) threads?\)")
 _EXEC = re.compile(r"ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s")
 _KERNEL = re.compile(r"^\s*kernel\s+(\w+) \(hByDx ([0-9.eE+-]+)")
 _FLUID = re.compile(r"Particles: fluid (\d+)")

@@ -21,30 +21,14 @@ import h5py
 import numpy as np
 import pytest
 
-from sph4foam.particles import read_particles, time_series
+from sph4foam.particles import time_series
+from sph4foam.sameState import differences, state_by_id
 from sphcase import TUTORIALS, copy_case, run, run_parallel, write
 
 
-def _by_id(path):
-    p = read_particles(path)
-    order = np.argsort(p["point_data"]["id"], kind="stable")
-    out = {"points": p["points"][order]}
-    out.update({k: v[order] for k, v in p["point_data"].items()})
-    with h5py.File(path, "r") as f:
-        g = f["sph4foam"]
-        out["nextId"] = np.asarray(g.attrs["nextId"])
-        out["boundaryState"] = np.asarray(g.attrs.get("boundaryState", []))
-    return out, p["time"]
-
-
 def assert_same(a_path, b_path):
-    a, ta = _by_id(a_path)
-    b, tb = _by_id(b_path)
-    assert ta == tb
-    assert a.keys() == b.keys()
-    for k in a:
-        assert a[k].shape == b[k].shape, f"{k}: {a[k].shape} vs {b[k].shape}"
-        assert np.array_equal(a[k], b[k]), f"{k} differs: max |diff| {np.max(np.abs(a[k] - b[k]))}"
+    d = differences(a_path, b_path)
+    assert not d, f"{a_path} vs {b_path}: " + "; ".join(d)
 
 
 def steps(log):
@@ -153,7 +137,7 @@ def test_inlet_outlet_np3_mirror_points_across_ranks(tmp_path):
     assert requests and requests[-1] > 0, "no mirror point was evaluated on another rank"
     for t in ("0.02", "0.04", "0.06"):
         assert_same(case / t / "particles.hdf", par / t / "particles.hdf")
-    a, _ = _by_id(case / "0.06" / "particles.hdf")
+    a, _ = state_by_id(case / "0.06" / "particles.hdf")
     assert a["nextId"] > a["id"].max() and len(np.unique(a["id"])) == len(a["id"])
     flux = lambda c: next((c / "postProcessing").rglob("massFlow.dat")).read_text()
     assert flux(case).splitlines()[:6] == flux(par).splitlines()[:6]

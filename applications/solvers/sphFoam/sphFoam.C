@@ -505,8 +505,9 @@ int main(int argc, char** argv)
         const double loopWall = clockSeconds() - loopClock0;
         std::cout << "Run summary: " << steps << " steps, " << particleSteps << " particle-steps, "
                   << (particleSteps > 0 ? 1e6*loopWall*omp_get_max_threads()*Pstream::nProcs()/particleSteps : 0)
-                  << " us per particle-step per core (" << Pstream::nProcs() << " ranks x " << omp_get_max_threads()
-                  << " threads)\n"
+                  << " us per particle-step per core ("
+                  << (Pstream::parRun() ? std::to_string(Pstream::nProcs()) + " ranks x " : std::string())
+                  << omp_get_max_threads() << " threads)\n"
                   << "Wall check: " << s.nWallCrossingsTotal << " fluid particle-steps behind a wall surface, "
                   << s.nThroughWallLayerTotal << " past the first wall-particle layer; "
                   << s.nEscapedTotal << " particles left the domain\n\n";
