@@ -92,3 +92,16 @@ def test_benchmark_fails_loudly(tmp_path):
     assert "sphBenchmark: ERROR" in p.stdout and "FOAM FATAL" in p.stdout
     assert "noSuchKernel" in p.stdout
     assert "us/ps/core" not in p.stdout
+
+
+def test_scaling_quick(tmp_path):
+    """bin/sphScaling --quick runs every configuration and prints its figures (numbers not judged)."""
+    import subprocess
+    from sphcase import ROOT, BUILD
+    proc = subprocess.run([str(ROOT / "bin" / "sphScaling"), str(tmp_path), "--quick", "--build", str(BUILD)],
+                          capture_output=True, text=True, timeout=600)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out[-3000:]
+    for needle in ("E2 = T(1x1)/(2 T(2x1))", "The machine's ceiling", "Halo at", "Estimate at 2000 ranks",
+                   "| damBreak3D-m20 |", "2 x 1"):
+        assert needle in out, f"{needle!r} missing:\n{out[-3000:]}"

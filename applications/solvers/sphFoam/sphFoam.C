@@ -94,8 +94,9 @@ struct nullBuffer : std::streambuf { int overflow(int c) override { return c; } 
 void gatherParticles(particleFields& P, particleFields& all)
 {
     std::vector<char> buf;
-    const Vec3 zero(0, 0, 0);
-    for (std::size_t i = 0; i < P.nOwned; ++i) P.pack(i, zero, buf);
+    std::vector<std::uint32_t> idx(P.nOwned);
+    for (std::size_t i = 0; i < P.nOwned; ++i) idx[i] = std::uint32_t(i);
+    P.pack(idx, {}, buf);
     const std::vector<char> g = Pstream::gatherBytes(buf);
     all.resize(0);
     if (Pstream::master()) all.unpackAppend(g);
@@ -165,11 +166,11 @@ void keepMine(parallelSetup& ps, particleFields& all, particleFields& P,
     for (const auto& b : ps.dec.boxes()) { boxMin.push_back(b.min); boxMax.push_back(b.max); }
 }
 
-//- The particles' weights (fluid and buffers 1, walls 1/4) of this rank
-scalar rankWeight(const particleFields& P)
+//- This rank's work: the sum of its particles' cost weights (sphSolver::costWeights)
+scalar rankWeight(const std::vector<scalar>& cost)
 {
     scalar w = 0;
-    for (std::size_t i = 0; i < P.nOwned; ++i) w += decomposition::weight(P.kind[i]);
+    for (scalar c : cost) w += c;
     return w;
 }
 
@@ -318,8 +319,8 @@ int main(int argc, char** argv)
         scalar dtLast = 0, dtReference = 0;
         std::string lastWrite = startName;
         label lastBalance = 0, nBalances = 0;
-        double commAtLog = 0, wallAtLog = 0;
-        long long bytesAtLog = 0;
+        double commAtLog = 0, wallAtLog = clockSeconds(), haloAtLog = 0;
+        long long bytesAtLog = 0, haloBytesAtLog = 0;
         label stepsAtLog = 0;
         Pstream::resetCounters();
         while (rt.running())
@@ -339,10 +340,13 @@ int main(int argc, char** argv)
             ++steps;
             particleSteps += double(solver.stats().nFluid);
 
-            // dynamic load balancing: the ranks' particle weight, max/mean
-            if (Pstream::parRun() && ps.balance.enabled && steps - lastBalance >= ps.balance.minInterval)
+            // dynamic load balancing on the ranks' work, max/mean, measured by the
+            // particles' cost weights (1 + neighbours): checked after the first step
+            // (the start's decomposition only counts particles), then every minInterval
+            if (Pstream::parRun() && ps.balance.enabled && (steps == 1 || steps - lastBalance >= ps.balance.minInterval))
             {
-                const scalar w = rankWeight(P);
+                const std::vector<scalar>& cost = solver.costWeights();
+                const scalar w = rankWeight(cost);
                 const scalar wMax = Pstream::reduceMax(w), wSum = Pstream::reduceSumLog(w);
                 const scalar imbalance = wSum > 0 ? wMax*Pstream::nProcs()/wSum : 1;
                 if (imbalance > ps.balance.maxImbalance)
@@ -354,22 +358,23 @@ int main(int argc, char** argv)
                     for (std::size_t i = 0; i < P.nOwned; ++i)
                     {
                         putBytes(buf, P.x[i]); putBytes(buf, P.y[i]); putBytes(buf, P.z[i]);
-                        putBytes(buf, P.kind[i]);
+                        putBytes(buf, cost[i]);
                     }
                     const std::vector<char> g = Pstream::allGatherBytes(buf);
-                    const std::size_t rec = 3*sizeof(scalar) + sizeof(std::int32_t), nAll = g.size()/rec;
+                    const std::size_t rec = 4*sizeof(scalar), nAll = g.size()/rec;
                     particleFields where;
                     where.resize(nAll);
+                    std::vector<scalar> wAll(nAll);
                     const char* q = g.data();
                     for (std::size_t i = 0; i < nAll; ++i)
                     {
                         where.x[i] = getBytes<scalar>(q); where.y[i] = getBytes<scalar>(q); where.z[i] = getBytes<scalar>(q);
-                        where.kind[i] = getBytes<std::int32_t>(q);
+                        wAll[i] = getBytes<scalar>(q);
                     }
                     where.nOwned = nAll;
-                    const std::vector<int> proc = ps.dec.decompose(where);
+                    const std::vector<int> proc = ps.dec.decompose(where, &wAll);
                     std::vector<scalar> wNew(Pstream::nProcs(), 0);
-                    for (std::size_t i = 0; i < nAll; ++i) wNew[proc[i]] += decomposition::weight(where.kind[i]);
+                    for (std::size_t i = 0; i < nAll; ++i) wNew[proc[i]] += wAll[i];
                     const scalar after = *std::max_element(wNew.begin(), wNew.end())*Pstream::nProcs()/std::max(wSum, 1e-300);
                     // particles that change rank (those of this rank: its slice of the gather)
                     std::vector<long long> counts;
@@ -385,7 +390,8 @@ int main(int argc, char** argv)
                     lastBalance = steps;
                     ++nBalances;
                     std::cout << "Load balancing at step " << rt.timeIndex() << ": imbalance " << imbalance << " > "
-                              << ps.balance.maxImbalance << " (particle weight max/mean; fluid and buffers 1, walls 1/4): "
+                              << ps.balance.maxImbalance << " (work max/mean; a particle's work 1 + its neighbours, "
+                                 "a wall's a third of them): "
                               << ps.dec.method() << ", now " << after << "; " << moved << " particles move, "
                               << clockSeconds() - t0 << " s\n";
                 }
@@ -442,21 +448,29 @@ int main(int argc, char** argv)
                 if (Pstream::parRun())
                 {
                     const double wall = clockSeconds();
-                    const long long bytes = Pstream::bytesSent();
-                    const double comm = Pstream::commSeconds();
+                    const long long bytes = Pstream::bytesSent(), hBytes = Pstream::haloBytesSent();
+                    const double comm = Pstream::commSeconds(), halo = Pstream::haloSeconds();
                     const label dSteps = std::max<label>(steps - stepsAtLog, 1);
-                    const double owned = double(P.nOwned);
+                    const double owned = double(P.nOwned), span = std::max(wall - wallAtLog, 1e-300);
+                    const double work = span - (comm - commAtLog);      // this rank's time outside MPI
                     std::vector<double> mx{owned, -owned, double(bytes - bytesAtLog)/dSteps,
-                                           (comm - commAtLog)/std::max(wall - wallAtLog, 1e-300)};
+                                           double(hBytes - haloBytesAtLog)/dSteps,
+                                           (comm - commAtLog)/span, (halo - haloAtLog)/span, -(halo - haloAtLog)/span,
+                                           work};
                     Pstream::reduceMax(mx);
+                    const double workMean = Pstream::reduceSumLog(work)/Pstream::nProcs();
+                    const double total = double(s.nFluid + s.nWall + s.nInletBuffer + s.nOutletBuffer);
                     std::cout << "Parallel: owned per rank " << -mx[1] << " .. " << mx[0] << " (mean "
-                              << double(s.nFluid + s.nWall + s.nInletBuffer + s.nOutletBuffer)/Pstream::nProcs()
-                              << "), halo ghosts " << s.nRemoteGhosts << " (all ranks), sent per step "
-                              << mx[2]/1e6 << " MB (max rank), communication " << 100*mx[3]
-                              << " % of the time (max rank)";
+                              << total/Pstream::nProcs() << "), halo ghosts " << s.nRemoteGhosts
+                              << " (all ranks, " << s.nRemoteGhosts/std::max(total, 1.0) << " per owned), sent per step "
+                              << mx[2] << " B (halo " << mx[3] << " B; max rank), halo "
+                              << 100*mx[5] << " % of the time, all communication " << 100*mx[4] << " % (max rank; "
+                              << "halo on the least waiting rank " << -100*mx[6] << " %), work imbalance "
+                              << mx[7]/std::max(workMean, 1e-300) << " (time outside MPI, max/mean)";
                     if (!model.openBoundaries.empty()) std::cout << ", mirror requests " << s.nMirrorRequestsTotal << " (total)";
                     std::cout << ", rebalances " << nBalances << "\n";
                     bytesAtLog = bytes; commAtLog = comm; wallAtLog = wall; stepsAtLog = steps;
+                    haloBytesAtLog = hBytes; haloAtLog = halo;
                 }
                 std::cout << "Progress " << std::fixed << std::setprecision(1) << 100*frac << " %  ETA "
                           << hms(eta) << std::defaultfloat << std::setprecision(6) << "\n"

@@ -3,6 +3,7 @@
 #include "Pstream.H"
 
 #include <limits>
+#include <optional>
 
 #include <algorithm>
 #include <cmath>
@@ -150,8 +151,11 @@ std::size_t cellList::makeGhosts(particleFields& P)
     }
     const scalar pad = R_*(1 + 1e-9);
     const bool parallel = boxMin_.size() > 1;
+    std::optional<Pstream::haloScope> halo;       // the parallel part counts as halo time
+    if (parallel) halo.emplace();
     std::vector<std::vector<char>> send(parallel ? boxMin_.size() : 0);
     remoteSend_.assign(boxMin_.size(), {});
+    std::vector<std::vector<Vec3>> remoteShift(boxMin_.size());
     for (std::size_t i = 0; i < nOwned_; ++i)
         for (const haloTarget& t : targets_)
         {
@@ -164,10 +168,11 @@ std::size_t cellList::makeGhosts(particleFields& P)
             }
             else
             {
-                P.pack(i, t.shift, send[t.proc]);
                 remoteSend_[t.proc].push_back(std::uint32_t(i));
+                remoteShift[t.proc].push_back(t.shift);
             }
         }
+    for (std::size_t q = 0; q < send.size(); ++q) P.pack(remoteSend_[q], remoteShift[q], send[q]);
     const std::size_t ng = ghostSource_.size();
     P.reserve(nOwned_ + ng);
     for (std::size_t g = 0; g < ng; ++g)
@@ -203,6 +208,7 @@ std::size_t cellList::makeGhosts(particleFields& P)
         }
         remoteSend_.swap(sendLists);
     }
+    halo.reset();
     buildIndex(P);
     return P.size() - nOwned_;
 }

@@ -10,20 +10,22 @@ namespace sph
 
 std::size_t cellList::migrate(particleFields& P)
 {
+    Pstream::haloScope halo;
     const std::size_t n = P.nOwned;
     std::vector<std::vector<char>> send(boxMin_.size());
     std::vector<std::uint32_t> keep;
     keep.reserve(n);
     std::size_t nSent = 0;
-    const Vec3 zero(0, 0, 0);
+    std::vector<std::vector<std::uint32_t>> leaving(boxMin_.size());
     for (std::size_t i = 0; i < n; ++i)
     {
         const bool mine = inDilatedBox(me_, P.xp[i], P.yp[i], P.zp[i], 0);
         const int q = mine ? me_ : ownerOf(P.xp[i], P.yp[i], P.zp[i]);
         if (q == me_) { keep.push_back(std::uint32_t(i)); continue; }
-        P.pack(i, zero, send[q]);
+        leaving[q].push_back(std::uint32_t(i));
         ++nSent;
     }
+    for (std::size_t q = 0; q < send.size(); ++q) if (!leaving[q].empty()) P.pack(leaving[q], {}, send[q]);
     if (nSent)
     {
         P.permute(keep);
@@ -39,6 +41,7 @@ std::size_t cellList::migrate(particleFields& P)
 
 void cellList::updateRemote(std::initializer_list<std::vector<scalar>*> fields)
 {
+    Pstream::haloScope halo;
     const std::size_t nf = fields.size(), nq = remoteProcs_.size();
     std::vector<std::vector<char>> send(nq), recv(nq);
     for (std::size_t k = 0; k < nq; ++k)

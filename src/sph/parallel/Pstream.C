@@ -12,7 +12,18 @@ bool Pstream::parRun_ = false;
 int Pstream::rank_ = 0;
 int Pstream::size_ = 1;
 long long Pstream::bytesSent_ = 0;
+long long Pstream::haloBytes_ = 0;
 double Pstream::commSeconds_ = 0;
+double Pstream::haloSeconds_ = 0;
+
+Pstream::haloScope::haloScope() : t0_(parRun_ ? MPI_Wtime() : 0), b0_(bytesSent_) {}
+
+Pstream::haloScope::~haloScope()
+{
+    if (!parRun_) return;
+    haloSeconds_ += MPI_Wtime() - t0_;
+    haloBytes_ += bytesSent_ - b0_;
+}
 
 namespace
 {

@@ -78,13 +78,30 @@ public:
     //  migration, queries, gathers): the benchmark's figure
     static long long bytesSent() { return bytesSent_; }
     static double commSeconds() { return commSeconds_; }
-    static void resetCounters() { bytesSent_ = 0; commSeconds_ = 0; }
+    //- Of these, the halo's: ghost creation, ghost updates and migration, with
+    //  their packing and unpacking (and the wait for the slowest neighbour)
+    static long long haloBytesSent() { return haloBytes_; }
+    static double haloSeconds() { return haloSeconds_; }
+    static void resetCounters() { bytesSent_ = 0; commSeconds_ = 0; haloBytes_ = 0; haloSeconds_ = 0; }
+
+    //- While one lives, the bytes sent and the time it lives count as halo
+    class haloScope
+    {
+    public:
+        haloScope();
+        ~haloScope();
+        haloScope(const haloScope&) = delete;
+        haloScope& operator=(const haloScope&) = delete;
+    private:
+        double t0_;
+        long long b0_;
+    };
 
 private:
     static bool parRun_;
     static int rank_, size_;
-    static long long bytesSent_;
-    static double commSeconds_;
+    static long long bytesSent_, haloBytes_;
+    static double commSeconds_, haloSeconds_;
 };
 
 //- Append the bytes of trivially copyable values to a buffer, and read them back

@@ -15,15 +15,19 @@ namespace
 //- Cuts along direction d splitting the subset at the cumulative-weight fractions
 //  'fractions' (increasing, in (0, 1)); each cut midway between two distinct
 //  coordinates, at the boundary whose weight is nearest the target
-std::vector<scalar> cutsAt(const particleFields& P, std::vector<std::uint32_t>& subset, int d,
-                           const std::vector<scalar>& fractions, scalar hi)
+std::vector<scalar> cutsAt(const particleFields& P, const std::vector<scalar>* w,
+                           std::vector<std::uint32_t>& subset, int d, const std::vector<scalar>& fractions, scalar hi)
 {
     const std::vector<scalar>& c = d == 0 ? P.x : (d == 1 ? P.y : P.z);
     std::stable_sort(subset.begin(), subset.end(), [&](std::uint32_t a, std::uint32_t b) { return c[a] < c[b]; });
     const std::size_t n = subset.size();
     std::vector<scalar> cum(n);
     scalar W = 0;
-    for (std::size_t k = 0; k < n; ++k) { W += decomposition::weight(P.kind[subset[k]]); cum[k] = W; }
+    for (std::size_t k = 0; k < n; ++k)
+    {
+        W += w ? (*w)[subset[k]] : decomposition::weight(P.kind[subset[k]]);
+        cum[k] = W;
+    }
     std::vector<scalar> cuts;
     for (scalar f : fractions)
     {
@@ -125,7 +129,7 @@ int decomposition::processorOf(const Vec3& r) const
     return 0;
 }
 
-std::vector<int> decomposition::decompose(const particleFields& P)
+std::vector<int> decomposition::decompose(const particleFields& P, const std::vector<scalar>* weights)
 {
     const std::size_t N = P.nOwned;
     std::vector<int> proc(N, 0);
@@ -140,7 +144,7 @@ std::vector<int> decomposition::decompose(const particleFields& P)
         for (int d = 0; d < dim_; ++d)
         {
             std::vector<std::uint32_t> s = all;
-            cuts[d] = cutsAt(P, s, d, fractions(n_[d]), domainMax_[d]);
+            cuts[d] = cutsAt(P, weights, s, d, fractions(n_[d]), domainMax_[d]);
         }
         for (std::size_t i = 0; i < N; ++i)
         {
@@ -176,7 +180,7 @@ std::vector<int> decomposition::decompose(const particleFields& P)
             }
             const int d = order_[level], k = n_[d];
             if (d >= dim_ || k == 1) { split(s, level + 1, base*k, 0, box); return; }
-            const auto cuts = cutsAt(P, s, d, fractions(k), box.max[d]);
+            const auto cuts = cutsAt(P, weights, s, d, fractions(k), box.max[d]);
             std::vector<std::vector<std::uint32_t>> parts(k);
             for (std::uint32_t i : s) parts[partOf(cuts, coordOf(P, i, d))].push_back(i);
             for (int j = 0; j < k; ++j)
@@ -209,7 +213,7 @@ std::vector<int> decomposition::decompose(const particleFields& P)
             if (hi - lo > best*(1 + 1e-12)) { best = hi - lo; d = k; }
         }
         const int k1 = nParts/2;
-        const auto cuts = cutsAt(P, s, d, {scalar(k1)/nParts}, box.max[d]);
+        const auto cuts = cutsAt(P, weights, s, d, {scalar(k1)/nParts}, box.max[d]);
         std::vector<std::uint32_t> a, b;
         for (std::uint32_t i : s) (coordOf(P, i, d) < cuts[0] ? a : b).push_back(i);
         subdomainBox ba = box, bb = box;

@@ -60,8 +60,10 @@ public:
     const word& method() const { return method_; }
 
     //- Processor of every particle [0, P.nOwned) (the cuts come from these
-    //  particles' positions); fills boxes()
-    std::vector<int> decompose(const particleFields& P);
+    //  particles' positions); fills boxes(). Weights: per particle (the parallel
+    //  solver's cost estimate, whole numbers so that every sum is exact),
+    //  default weight(kind)
+    std::vector<int> decompose(const particleFields& P, const std::vector<scalar>* weights = nullptr);
 
     //- Subdomain of each processor (after decompose)
     const std::vector<subdomainBox>& boxes() const { return boxes_; }

@@ -82,20 +82,31 @@ std::size_t particleFields::recordBytes()
     return sizeof(label) + intFields().size()*sizeof(std::int32_t) + scalarFields().size()*sizeof(scalar);
 }
 
-void particleFields::pack(std::size_t i, const Vec3& shift, std::vector<char>& buf)
+void particleFields::pack(const std::vector<std::uint32_t>& idx, const std::vector<Vec3>& shift, std::vector<char>& buf)
 {
-    const std::size_t o = buf.size();
-    buf.resize(o + recordBytes());
-    char* q = buf.data() + o;
-    std::memcpy(q, &id[i], sizeof(label)); q += sizeof(label);
-    for (auto& f : intFields()) { std::memcpy(q, &(*f.data)[i], sizeof(std::int32_t)); q += sizeof(std::int32_t); }
-    for (auto& f : scalarFields())
+    const std::size_t rb = recordBytes(), o = buf.size();
+    buf.resize(o + idx.size()*rb);
+    const auto ints = intFields();
+    const auto scalars = scalarFields();
+    // which scalar fields are positions (shifted for a periodic image)
+    std::vector<int> axis(scalars.size(), -1);
+    for (std::size_t f = 0; f < scalars.size(); ++f)
     {
-        scalar v = (*f.data)[i];
-        if (f.data == &x || f.data == &xp) v += shift.x;
-        else if (f.data == &y || f.data == &yp) v += shift.y;
-        else if (f.data == &z || f.data == &zp) v += shift.z;
-        std::memcpy(q, &v, sizeof(scalar)); q += sizeof(scalar);
+        const auto* d = scalars[f].data;
+        axis[f] = (d == &x || d == &xp) ? 0 : ((d == &y || d == &yp) ? 1 : ((d == &z || d == &zp) ? 2 : -1));
+    }
+    char* q = buf.data() + o;
+    for (std::size_t k = 0; k < idx.size(); ++k)
+    {
+        const std::uint32_t i = idx[k];
+        std::memcpy(q, &id[i], sizeof(label)); q += sizeof(label);
+        for (const auto& f : ints) { std::memcpy(q, &(*f.data)[i], sizeof(std::int32_t)); q += sizeof(std::int32_t); }
+        for (std::size_t f = 0; f < scalars.size(); ++f)
+        {
+            scalar v = (*scalars[f].data)[i];
+            if (axis[f] >= 0 && !shift.empty()) v += shift[k][axis[f]];
+            std::memcpy(q, &v, sizeof(scalar)); q += sizeof(scalar);
+        }
     }
 }
 

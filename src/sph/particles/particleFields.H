@@ -78,10 +78,11 @@ public:
     //- Bytes held per particle by the registered fields
     std::size_t bytesPerParticle();
 
-    //- Parallel transfer: append particle i's every registered field to buf as one
-    //  record, its positions (x and xp) shifted by shift (a periodic image);
-    //  unpackAppend appends the records of buf (from any rank) as new particles
-    void pack(std::size_t i, const Vec3& shift, std::vector<char>& buf);
+    //- Parallel transfer: append the particles idx, every registered field, to buf
+    //  as one record each, their positions (x and xp) shifted by shift[k] (a
+    //  periodic image; shift empty: none); unpackAppend appends the records of
+    //  buf (from any rank) as new particles
+    void pack(const std::vector<std::uint32_t>& idx, const std::vector<Vec3>& shift, std::vector<char>& buf);
     std::size_t unpackAppend(const std::vector<char>& buf);
     std::size_t recordBytes();
 };

@@ -94,6 +94,20 @@ sphSolver::sphSolver(const sphModel& model, particleFields& P)
     }
 }
 
+void sphSolver::measureCost()
+{
+    // the work of a particle in the pair loops: a constant plus its list, a wall's
+    // list (fluid neighbours only, one extrapolation sum) a third as dear; whole
+    // numbers, so that the decomposition's sums are exact in any order
+    const std::size_t n = P_.nOwned;
+    cost_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const auto len = std::size_t(cells_.end(i) - cells_.begin(i));
+        cost_[i] = scalar(1 + (P_.kind[i] == wallKind ? len/3 : len));
+    }
+}
+
 void sphSolver::setDecomposition(const std::vector<Vec3>& boxMin, const std::vector<Vec3>& boxMax)
 {
     cells_.setDecomposition(boxMin, boxMax, Pstream::myProcNo());
@@ -335,6 +349,7 @@ void sphSolver::step(scalar dt)
     stageTime_ = time_ + 0.5*dt;
     evaluate();
     P_.truncateToOwned();
+    measureCost();
     correct(dt);
     // the characteristic outlets' reference velocity relaxes toward the buffer's
     // mean extrapolated u_n (a serial sum in index order: independent of threads)
@@ -912,6 +927,7 @@ void sphSolver::afterStep()
     std::vector<std::uint8_t> remove(n, 0);
     label nRemove = 0, nInside = 0, nThrough = 0;
     std::vector<keyedTerm> events;          // mass-counter increments, applied in id order
+    sourceOf_.clear();
     for (std::size_t i = 0; i < n; ++i)
     {
         // fluid and outlet buffers move freely; inlet buffers are prescribed
@@ -962,6 +978,8 @@ void sphSolver::afterStep()
     }
     std::size_t nDel = 0;
     for (std::uint8_t r : remove) nDel += r;
+    // new particles (inlets) cost what their sources do
+    for (std::size_t i = cost_.size(); i < P_.nOwned; ++i) cost_.push_back(cost_.empty() ? 1 : cost_[sourceOf_[i - n]]);
     if (nDel)
     {
         std::vector<std::uint32_t> keep;
@@ -970,6 +988,9 @@ void sphSolver::afterStep()
         P_.permute(keep);
         P_.resize(keep.size());
         P_.nOwned = keep.size();
+        std::vector<scalar> c(keep.size());
+        for (std::size_t k = 0; k < keep.size(); ++k) c[k] = cost_[keep[k]];
+        cost_.swap(c);
     }
 }
 
@@ -1070,6 +1091,7 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove, std::vecto
         const std::size_t k = std::size_t(std::lower_bound(crossings.begin(), crossings.end(),
                                                            std::make_pair(std::int32_t(o), P_.id[i])) - crossings.begin());
         const std::size_t j = P_.appendCopy(i);
+        sourceOf_.push_back(i);
         P_.kind[i] = fluidKind;            // keeps id, phase, velocity, density; patch tags its origin
         P_.id[j] = nextId_ + label(k);
         Vec3 r(P_.x[j], P_.y[j], P_.z[j]);

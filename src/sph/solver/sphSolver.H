@@ -123,6 +123,11 @@ public:
     //  evaluation. Results do not depend on the boxes (canonical order, exact
     //  or id-ordered reductions), so a rebalance changes no bit of the state.
     void setDecomposition(const std::vector<Vec3>& boxMin, const std::vector<Vec3>& boxMax);
+
+    //- Per owned particle (after a step): an estimate of its work in the pair
+    //  loops, 1 + its neighbour-list length (walls: a third of it); whole numbers.
+    //  The load balancer's weight; empty before the first step.
+    const std::vector<scalar>& costWeights() const { return cost_; }
     std::size_t bytesPerParticle() const;
 
     //- Blow-up detection after a step: NaN/inf states, Mach above blowUp.maxMach,
@@ -205,6 +210,9 @@ private:
     bool mirrorValues(const boundKernel<K, D>& kern, const Vec3& xm, const scalar (&d)[3], int nf,
                       bool firstOrder, scalar (&out)[4]) const;
     void computeStatistics();
+    std::vector<scalar> cost_;
+    std::vector<std::size_t> sourceOf_;     // the inlet crossing each new particle of afterStep copies
+    void measureCost();
 };
 
 } // namespace sph
