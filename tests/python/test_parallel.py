@@ -60,6 +60,8 @@ def _clone(case, name):
     for t, p in time_series(dst):
         if t > 0:
             shutil.rmtree(p.parent)
+    for index in ("particles.hdf.series", "particles.pvd"):
+        (dst / index).unlink(missing_ok=True)
     return dst
 
 
@@ -207,3 +209,74 @@ def test_parallel_errors(tmp_path):
     shutil.rmtree(case / "0")
     out = run_parallel("sphFoam", case, 2, check=False)
     assert "FOAM FATAL" in out and "decomposition into 3 processors" in out and "sphReconstructPar" in out
+
+
+def test_killed_parallel_run_restarts_from_last_complete_time(tmp_path):
+    """SIGKILL to every rank while the master writes: only complete times remain, and a
+    parallel restart continues from the last of them, equal to the serial run."""
+    import os
+    import signal
+    import subprocess
+    import time
+
+    from sphcase import MPIRUN_FLAGS, app, env
+
+    serial = _dambreak(tmp_path, "serial", end=0.05)
+    write(serial, "system/controlDict.quick", "endTime 0.05; writeInterval 0.0025;\n")
+    run("sphFoam", serial)
+    case = _clone(serial, "killed")
+    decompose_dict(case, 2, "simple", "simpleCoeffs { n (2 1 1); delta 0.001; }")
+    e = env(1, OMPI_MCA_btl_vader_single_copy_mechanism="none")
+    proc = subprocess.Popen([shutil.which("mpirun"), *MPIRUN_FLAGS, "-x", "OMP_NUM_THREADS=1", "-np", "2",
+                             str(app("sphFoam")), "-parallel", "-case", str(case)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=e)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(time_series(case)) < 5:
+        time.sleep(0.01)
+    ranks = subprocess.run(["pgrep", "-x", "sphFoam"], capture_output=True, text=True).stdout.split()
+    for pid in ranks:
+        os.kill(int(pid), signal.SIGKILL)
+    proc.wait(timeout=60)
+    times = time_series(case)
+    assert 5 <= len(times) < len(time_series(serial)), "the run was not interrupted"
+    for t, p in times:                      # every listed time is complete and the serial run's
+        assert_same(serial / p.parent.name / "particles.hdf", p)
+    last = times[-1][1].parent.name
+    log = run_parallel("sphFoam", case, 2)
+    assert f"Starting from time {last} " in log
+    assert_same(serial / "0.05" / "particles.hdf", case / "0.05" / "particles.hdf")
+
+
+def test_3d_periodic_in_every_direction_np3_rcb(tmp_path):
+    """3D, periodic along x, y and z (images across faces, edges and corners), surface
+    tension, rcb into 3 boxes: the halo's (rank, shift) targets in full."""
+    case = copy_case(TUTORIALS / "squareDroplet" / "3D", tmp_path / "serial" / "cube")
+    write(case, "system/resolution", "spacing 0.0833333333333333;\n")     # 12 per side
+    write(case, "system/controlDict.quick", "endTime 0.24; writeInterval 0.12;\n")
+    run("sphSetParticles", case)
+    assert steps(run("sphFoam", case)) >= 100
+    par = _clone(case, "np3")
+    decompose_dict(par, 3, "rcb")
+    log = run_parallel("sphFoam", par, 3)
+    assert "halo ghosts" in log
+    for t in ("0.12", "0.24"):
+        assert_same(case / t / "particles.hdf", par / t / "particles.hdf")
+
+
+def test_two_phase_dambreak_air_np2(tmp_path):
+    """Water and air at density ratio 1000 (continuity density, delta-SPH), walls across the cut."""
+    root = tmp_path / "serial"
+    root.mkdir()
+    shutil.copytree(TUTORIALS / "damBreak" / "common", root / "common")
+    case = copy_case(TUTORIALS / "damBreak" / "twoPhase", root / "twoPhase")
+    geo = (root / "common" / "damBreakGeometry").read_text()
+    (root / "common" / "damBreakGeometry").write_text(geo.replace("spacing         0.00142875;",
+                                                                  "spacing         0.005715;"))
+    write(case, "system/controlDict.quick", "endTime 0.004; writeInterval 0.002;\n")
+    run("sphSetParticles", case)
+    assert steps(run("sphFoam", case)) >= 100
+    par = _clone(case, "np2")
+    decompose_dict(par, 2, "simple", "simpleCoeffs { n (2 1 1); delta 0.001; }")
+    run_parallel("sphFoam", par, 2)
+    for t in ("0.002", "0.004"):
+        assert_same(case / t / "particles.hdf", par / t / "particles.hdf")

@@ -1,10 +1,11 @@
 """Restart from a written time equals the uninterrupted run, bit for bit (serial).
 
 Why bitwise: the written state holds every quantity the next step depends on
-(positions, velocities, density, the accelerations of the last evaluation, ids and
-the arrays' order), the time is stored as a double, and every sum runs in a fixed
-order over each particle's neighbour list. So a restarted run repeats exactly the
-operations of the uninterrupted one.
+(positions, velocities, density, the accelerations of the last evaluation, ids), the
+time is stored as a double, and every sum runs in a canonical order over each
+particle's neighbour list, (cell, id) of the neighbour, so the arrays' order is not
+state (test_parallel.py shuffles a start file). So a restarted run repeats exactly
+the operations of the uninterrupted one.
 
 Also: a run killed mid-way leaves only complete times, and restarts from the last.
 """

@@ -27,6 +27,12 @@ Usage (system/controlDict)
     | writeControl  | timeStep, writeTime or runTime               | timeStep |
     | writeInterval | steps or seconds between rows                | 1        |
     | enabled       | switch the object off without removing it    | yes      |
+
+    Parallel runs (the rule for every function object): write() and start()
+    run on every rank with that rank's particles; totals are reduced through
+    Pstream (exact for counts, min and max; sums of doubles that only go into
+    a file may use Pstream::reduceSumLog); files are opened by the master only
+    (openFile gives the other ranks a stream that discards what is written).
 \*---------------------------------------------------------------------------*/
 #pragma once
 

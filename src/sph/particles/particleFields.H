@@ -5,7 +5,9 @@ Description
     One contiguous array per field, all of the same length. The first nOwned
     entries are this process's particles, sorted by neighbour-search cell so that
     a cell's particles are contiguous; entries from nOwned on are ghosts (periodic
-    images, later halo particles of other ranks), rebuilt every step.
+    images, then the halo particles of other ranks), rebuilt every step. The
+    order is not state: every sum runs in the canonical (cell, id) order of the
+    cell list's index, so a shuffled file gives the same results bit for bit.
 
     State (what a write holds and a restart reads, so that a restarted run
     continues bit for bit): id, kind, phase, patch, mass, position, velocity,
