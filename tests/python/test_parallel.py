@@ -80,6 +80,15 @@ def test_dambreak_serial_equals_np2_and_np3_with_load_balancing(tmp_path):
     for t in ("0.01", "0.02", "0.03"):
         assert_same(serial / t / "particles.hdf", p2 / t / "particles.hdf")
         assert_same(serial / t / "particles.hdf", p3 / t / "particles.hdf")
+    # the collective files open in PyVista; the .vtp (MPI-IO) holds the serial arrays
+    import pyvista as pv
+    for f in ("particles.hdf", "particles.vtp"):
+        a, b = pv.read(serial / "0.03" / f), pv.read(p3 / "0.03" / f)
+        oa, ob = np.argsort(a.point_data["id"]), np.argsort(b.point_data["id"])
+        assert a.n_points == b.n_points > 0
+        assert np.array_equal(np.asarray(a.points)[oa], np.asarray(b.points)[ob])
+        for k in a.point_data.keys():
+            assert np.array_equal(np.asarray(a.point_data[k])[oa], np.asarray(b.point_data[k])[ob]), (f, k)
 
 
 def test_multiphase_periodic_np2_along_the_period(tmp_path):

@@ -90,19 +90,6 @@ void matchNames(particleFileMeta& meta, particleFields& P, const sphModel& model
 //- Where the output of ranks other than the master goes
 struct nullBuffer : std::streambuf { int overflow(int c) override { return c; } };
 
-//- Every rank's owned particles, on the master (in rank order); empty elsewhere
-void gatherParticles(particleFields& P, particleFields& all)
-{
-    std::vector<char> buf;
-    std::vector<std::uint32_t> idx(P.nOwned);
-    for (std::size_t i = 0; i < P.nOwned; ++i) idx[i] = std::uint32_t(i);
-    P.pack(idx, {}, buf);
-    const std::vector<char> g = Pstream::gatherBytes(buf);
-    all.resize(0);
-    if (Pstream::master()) all.unpackAppend(g);
-    all.nOwned = all.size();
-}
-
 //- Load balancing entries of system/decomposeParDict
 struct balanceControls
 {
@@ -149,18 +136,40 @@ parallelSetup readParallelSetup(const fs::path& caseDir, const sphModel& model)
     return ps;
 }
 
-//- Decompose particles held by all ranks alike (every rank computes the same
-//  cuts from the same set) and keep this rank's; the boxes of every rank
-void keepMine(parallelSetup& ps, particleFields& all, particleFields& P,
-              std::vector<Vec3>& boxMin, std::vector<Vec3>& boxMax)
+//- The particles of a whole start file, read in one slice per rank, sent to the
+//  ranks that own them. The decomposition is computed by every rank alike from the
+//  gathered positions (28 bytes per particle; the records themselves are never
+//  held by one rank); the boxes of every rank
+void distribute(parallelSetup& ps, particleFields& P, std::vector<Vec3>& boxMin, std::vector<Vec3>& boxMax)
 {
-    all.nOwned = all.size();
-    const std::vector<int> proc = ps.dec.decompose(all);
-    std::vector<std::uint32_t> mine;
-    for (std::size_t i = 0; i < all.size(); ++i) if (proc[i] == Pstream::myProcNo()) mine.push_back(std::uint32_t(i));
-    all.permute(mine);
-    all.resize(mine.size());
-    P = std::move(all);
+    std::vector<char> buf;
+    for (std::size_t i = 0; i < P.nOwned; ++i)
+    {
+        putBytes(buf, P.x[i]); putBytes(buf, P.y[i]); putBytes(buf, P.z[i]); putBytes(buf, P.kind[i]);
+    }
+    std::vector<long long> counts;
+    const std::vector<char> g = Pstream::allGatherBytes(buf, &counts);
+    const std::size_t rec = 3*sizeof(scalar) + sizeof(std::int32_t), nAll = g.size()/rec;
+    particleFields where;
+    where.resize(nAll);
+    const char* q = g.data();
+    for (std::size_t i = 0; i < nAll; ++i)
+    {
+        where.x[i] = getBytes<scalar>(q); where.y[i] = getBytes<scalar>(q); where.z[i] = getBytes<scalar>(q);
+        where.kind[i] = getBytes<std::int32_t>(q);
+    }
+    where.nOwned = nAll;
+    const std::vector<int> proc = ps.dec.decompose(where);
+    std::size_t off = 0;
+    for (int r = 0; r < Pstream::myProcNo(); ++r) off += std::size_t(counts[r])/rec;
+    std::vector<std::vector<std::uint32_t>> to(Pstream::nProcs());
+    for (std::size_t i = 0; i < P.nOwned; ++i) to[proc[off + i]].push_back(std::uint32_t(i));
+    std::vector<std::vector<char>> send(Pstream::nProcs());
+    for (int r = 0; r < Pstream::nProcs(); ++r) P.pack(to[r], {}, send[r]);
+    const auto recv = Pstream::allToAllBytes(send);
+    particleFields mine;
+    for (const auto& b : recv) mine.unpackAppend(b);
+    P = std::move(mine);
     P.nOwned = P.size();
     boxMin.clear(); boxMax.clear();
     for (const auto& b : ps.dec.boxes()) { boxMin.push_back(b.min); boxMax.push_back(b.max); }
@@ -277,17 +286,17 @@ int main(int argc, char** argv)
         else
         {
             const fs::path file = caseDir / startName / "particles.hdf";
-            particleFields all;
-            readParticleFile(file, all, meta);
-            matchNames(meta, all, model, file);
-            nTotal = label(all.size());
+            readParticleFile(file, P, meta, std::size_t(Pstream::myProcNo()), std::size_t(Pstream::nProcs()));
+            matchNames(meta, P, model, file);
+            nTotal = label(P.size());
             if (Pstream::parRun())
             {
-                keepMine(ps, all, P, boxMin, boxMax);
+                nTotal = label(Pstream::reduceSum((long long)P.size()));
+                meta.nextId = label(Pstream::reduceMax(double(meta.nextId)));
+                distribute(ps, P, boxMin, boxMax);
                 std::cout << "Decomposed " << nTotal << " particles into " << Pstream::nProcs() << " subdomains ("
-                          << ps.dec.method() << ", " << ps.file.string() << ")\n";
+                          << ps.dec.method() << ", " << ps.file.string() << "); each rank read a slice of the file\n";
             }
-            else P = std::move(all);
         }
         rt.setTime(meta.time, meta.timeIndex);
         std::cout << "Starting from time " << startName << " (time index " << meta.timeIndex << ", "
@@ -488,12 +497,10 @@ int main(int argc, char** argv)
                 const std::string name = rt.writeTimeName(rt.value());
                 if (Pstream::parRun())
                 {
-                    // one whole file per time: the master writes every rank's particles
-                    particleFields all;
-                    gatherParticles(P, all);
+                    // one whole file per time, written by all ranks together (parallel HDF5, MPI-IO)
+                    writeTimeDirectory(caseDir, name, P, meta, true, rt.writeVtp(), true);
                     if (Pstream::master())
                     {
-                        writeTimeDirectory(caseDir, name, all, meta, true, rt.writeVtp());
                         rt.purge(listTimes(caseDir));
                         writeSeriesIndices(caseDir);
                     }

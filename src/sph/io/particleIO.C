@@ -1,6 +1,8 @@
 #include "particleIO.H"
 #include "error.H"
+#include "Pstream.H"
 
+#include <mpi.h>
 #include <hdf5.h>
 
 #include <algorithm>
@@ -51,29 +53,55 @@ template<> hid_t h5fileType<std::int64_t>() { return H5T_STD_I64LE; }
 template<> hid_t h5fileType<std::int32_t>() { return H5T_STD_I32LE; }
 template<> hid_t h5fileType<std::uint8_t>() { return H5T_STD_U8LE; }
 
-template<class T>
-void writeDataset(hid_t loc, const char* name, const T* data, hsize_t n, hsize_t ncomp, const fs::path& file)
+//- The rows [off, off + n) of a dataset of N rows that this process writes; in a
+//  collective write every rank writes its own rows of one file (MPI-IO)
+struct rows
 {
-    const hsize_t dims[2] = {n, ncomp};
+    hsize_t off = 0, n = 0, N = 0;
+    bool collective = false;
+    static rows whole(hsize_t n) { return {0, n, n, false}; }
+    //- One row written by the master (a collective file's small datasets)
+    rows single() const { return {0, hsize_t(!collective || Pstream::master() ? 1 : 0), 1, collective}; }
+};
+
+template<class T>
+void writeDataset(hid_t loc, const char* name, const T* data, const rows& r, hsize_t ncomp, const fs::path& file)
+{
+    const hsize_t dims[2] = {r.N, ncomp};
     h5 space(H5Screate_simple(ncomp > 1 ? 2 : 1, dims, nullptr), H5Sclose);
     h5 ds(H5Dcreate2(loc, name, h5fileType<T>(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
     h5check(ds, std::string("create dataset ") + name, file);
-    if (n*ncomp > 0 && H5Dwrite(ds, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-        fatalError(std::string("HDF5 failed to write ") + name + " in " + file.string(), "particleIO");
+    if (r.N*ncomp == 0) return;
+    herr_t rc;
+    if (!r.collective) rc = H5Dwrite(ds, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+    else
+    {
+        const hsize_t start[2] = {r.off, 0}, count[2] = {r.n, ncomp}, mdims[2] = {std::max<hsize_t>(r.n, 1), ncomp};
+        if (r.n) H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+        else H5Sselect_none(space);
+        h5 mem(H5Screate_simple(ncomp > 1 ? 2 : 1, mdims, nullptr), H5Sclose);
+        if (!r.n) H5Sselect_none(mem);
+        h5 dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
+        H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
+        const T dummy{};
+        rc = H5Dwrite(ds, h5type<T>(), mem, space, dxpl, r.n ? data : &dummy);
+    }
+    if (rc < 0) fatalError(std::string("HDF5 failed to write ") + name + " in " + file.string(), "particleIO");
 }
 
 template<class T>
-void writeVector(hid_t loc, const char* name, const std::vector<T>& v, std::size_t n, const fs::path& file)
+void writeVector(hid_t loc, const char* name, const std::vector<T>& v, const rows& r, const fs::path& file)
 {
-    writeDataset(loc, name, v.data(), n, 1, file);
+    writeDataset(loc, name, v.data(), r, 1, file);
 }
 
 void writeTriple(hid_t loc, const char* name, const std::vector<double>& a, const std::vector<double>& b,
-                 const std::vector<double>& c, std::size_t n, const fs::path& file)
+                 const std::vector<double>& c, const rows& r, const fs::path& file)
 {
+    const std::size_t n = r.n;
     std::vector<double> buf(3*n);
     for (std::size_t i = 0; i < n; ++i) { buf[3*i] = a[i]; buf[3*i + 1] = b[i]; buf[3*i + 2] = c[i]; }
-    writeDataset(loc, name, buf.data(), n, 3, file);
+    writeDataset(loc, name, buf.data(), r, 3, file);
 }
 
 void writeFixedStringAttr(hid_t loc, const char* name, const std::string& value)
@@ -166,9 +194,11 @@ std::vector<std::string> readStringListAttr(hid_t loc, const char* name, const f
     return out;
 }
 
+//- Rows [r0, r1) of a dataset of 'expected' rows (r1 = -1: all of them)
 template<class T>
 std::vector<T> readDataset(hid_t loc, const char* name, std::size_t expected, std::size_t ncomp,
-                           const fs::path& file, bool required = true)
+                           const fs::path& file, bool required = true, std::size_t r0 = 0,
+                           std::size_t r1 = std::size_t(-1))
 {
     std::vector<T> v;
     if (H5Lexists(loc, name, H5P_DEFAULT) <= 0)
@@ -185,8 +215,21 @@ std::vector<T> readDataset(hid_t loc, const char* name, std::size_t expected, st
     if (std::size_t(n) != expected*ncomp)
         fatalError(msg() << "Dataset '" << name << "' in " << file << " has " << n << " values, expected "
                    << expected*ncomp, "readParticleFile");
-    v.resize(n);
-    if (n > 0 && H5Dread(ds, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    if (r1 == std::size_t(-1) || (r0 == 0 && r1 == expected))
+    {
+        v.resize(n);
+        if (n > 0 && H5Dread(ds, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+            fatalError(msg() << "HDF5 failed to read '" << name << "' from " << file, "readParticleFile");
+        return v;
+    }
+    const std::size_t m = r1 - r0;
+    v.resize(m*ncomp);
+    if (m == 0) return v;
+    const int rank = H5Sget_simple_extent_ndims(space);
+    const hsize_t start[2] = {r0, 0}, count[2] = {m, ncomp};
+    H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+    h5 mem(H5Screate_simple(rank, count, nullptr), H5Sclose);
+    if (H5Dread(ds, h5type<T>(), mem, space, H5P_DEFAULT, v.data()) < 0)
         fatalError(msg() << "HDF5 failed to read '" << name << "' from " << file, "readParticleFile");
     return v;
 }
@@ -204,10 +247,23 @@ void fsyncPath(const fs::path& p)
 
 // ------------------------------------------------------------ VTKHDF
 
-void writeVTKHDF(const fs::path& file, particleFields& P, const particleFileMeta& meta)
+void writeVTKHDF(const fs::path& file, particleFields& P, const particleFileMeta& meta, bool collective)
 {
     const std::size_t n = P.nOwned;
-    h5 f(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    rows r = rows::whole(n);
+    h5 fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    if (collective)
+    {
+        // one file from all ranks, each its rows in rank order (MPI-IO)
+        r.off = hsize_t(Pstream::exscanSum((long long)n));
+        r.N = hsize_t(Pstream::reduceSum((long long)n));
+        r.collective = true;
+        H5Pset_fapl_mpio(fapl, MPI_COMM_WORLD, MPI_INFO_NULL);
+        H5Pset_all_coll_metadata_ops(fapl, true);
+        H5Pset_coll_metadata_write(fapl, true);
+    }
+    const bool last = !collective || Pstream::myProcNo() == Pstream::nProcs() - 1;
+    h5 f(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose);
     h5check(f, "create file", file);
 
     h5 root(H5Gcreate2(f, "VTKHDF", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
@@ -220,38 +276,39 @@ void writeVTKHDF(const fs::path& file, particleFields& P, const particleFileMeta
     }
     writeFixedStringAttr(root, "Type", "UnstructuredGrid");
 
-    const std::int64_t nn = std::int64_t(n);
-    writeDataset(root, "NumberOfPoints", &nn, 1, 1, file);
-    writeDataset(root, "NumberOfCells", &nn, 1, 1, file);
-    writeDataset(root, "NumberOfConnectivityIds", &nn, 1, 1, file);
-    writeTriple(root, "Points", P.x, P.y, P.z, n, file);
+    const std::int64_t nn = std::int64_t(r.N);
+    writeDataset(root, "NumberOfPoints", &nn, r.single(), 1, file);
+    writeDataset(root, "NumberOfCells", &nn, r.single(), 1, file);
+    writeDataset(root, "NumberOfConnectivityIds", &nn, r.single(), 1, file);
+    writeTriple(root, "Points", P.x, P.y, P.z, r, file);
     {
         std::vector<std::int64_t> conn(n), offs(n + 1);
-        for (std::size_t i = 0; i < n; ++i) { conn[i] = std::int64_t(i); offs[i] = std::int64_t(i); }
+        for (std::size_t i = 0; i < n; ++i) { conn[i] = std::int64_t(r.off + i); offs[i] = std::int64_t(r.off + i); }
         offs[n] = nn;
-        writeVector(root, "Connectivity", conn, n, file);
-        writeVector(root, "Offsets", offs, n + 1, file);
+        writeVector(root, "Connectivity", conn, r, file);
+        // N + 1 offsets: the last rank writes the final one
+        writeVector(root, "Offsets", offs, rows{r.off, r.n + (last ? 1 : 0), r.N + 1, r.collective}, file);
         std::vector<std::uint8_t> types(n, 1);   // VTK_VERTEX
-        writeVector(root, "Types", types, n, file);
+        writeVector(root, "Types", types, r, file);
     }
     {
         h5 pd(H5Gcreate2(root, "PointData", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-        writeVector(pd, "id", P.id, n, file);
-        writeVector(pd, "kind", P.kind, n, file);
-        writeVector(pd, "phase", P.phase, n, file);
-        writeVector(pd, "patch", P.patch, n, file);
-        writeTriple(pd, "U", P.ux, P.uy, P.uz, n, file);
-        writeTriple(pd, "acceleration", P.ax, P.ay, P.az, n, file);
-        writeVector(pd, "rho", P.rho, n, file);
-        writeVector(pd, "p", P.p, n, file);
-        writeVector(pd, "mass", P.m, n, file);
-        writeVector(pd, "volume", P.V, n, file);
-        writeVector(pd, "drho", P.drho, n, file);
+        writeVector(pd, "id", P.id, r, file);
+        writeVector(pd, "kind", P.kind, r, file);
+        writeVector(pd, "phase", P.phase, r, file);
+        writeVector(pd, "patch", P.patch, r, file);
+        writeTriple(pd, "U", P.ux, P.uy, P.uz, r, file);
+        writeTriple(pd, "acceleration", P.ax, P.ay, P.az, r, file);
+        writeVector(pd, "rho", P.rho, r, file);
+        writeVector(pd, "p", P.p, r, file);
+        writeVector(pd, "mass", P.m, r, file);
+        writeVector(pd, "volume", P.V, r, file);
+        writeVector(pd, "drho", P.drho, r, file);
     }
     {
         h5 fd(H5Gcreate2(root, "FieldData", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-        writeDataset(fd, "time", &meta.time, 1, 1, file);
-        writeDataset(fd, "timeIndex", &meta.timeIndex, 1, 1, file);
+        writeDataset(fd, "time", &meta.time, r.single(), 1, file);
+        writeDataset(fd, "timeIndex", &meta.timeIndex, r.single(), 1, file);
     }
     {
         h5 g(H5Gcreate2(f, "sph4foam", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
@@ -262,7 +319,9 @@ void writeVTKHDF(const fs::path& file, particleFields& P, const particleFileMeta
         writeScalarAttr<std::int32_t>(g, "evaluated", meta.evaluated ? 1 : 0);
         writeScalarAttr<double>(g, "time", meta.time);
         writeScalarAttr<std::int64_t>(g, "timeIndex", meta.timeIndex);
-        writeScalarAttr<std::int64_t>(g, "nextId", meta.nextId >= 0 ? meta.nextId : idAfterLargest(P, P.nOwned));
+        label nextId = meta.nextId >= 0 ? meta.nextId : idAfterLargest(P, P.nOwned);
+        if (collective) nextId = label(Pstream::reduceMax(double(nextId)));
+        writeScalarAttr<std::int64_t>(g, "nextId", nextId);
         writeDoubleListAttr(g, "boundaryState", meta.boundaryState);
         if (meta.processor >= 0)
         {
@@ -276,9 +335,12 @@ void writeVTKHDF(const fs::path& file, particleFields& P, const particleFileMeta
 
 // ------------------------------------------------------------ VTP (XML, raw appended)
 
-void writeVTP(const fs::path& file, particleFields& P)
+void writeVTP(const fs::path& file, particleFields& P, bool collective)
 {
     const std::size_t n = P.nOwned;
+    // a collective file: this rank's rows [off, off + n) of N
+    const std::uint64_t off = collective ? std::uint64_t(Pstream::exscanSum((long long)n)) : 0;
+    const std::uint64_t N = collective ? std::uint64_t(Pstream::reduceSum((long long)n)) : n;
     struct array { std::string name, type; int ncomp; std::vector<char> bytes; };
     std::vector<array> pointData;
     auto addScalar = [&](const std::string& name, const std::vector<double>& v)
@@ -324,8 +386,11 @@ void writeVTP(const fs::path& file, particleFields& P)
     {
         std::int64_t* c = reinterpret_cast<std::int64_t*>(conn.bytes.data());
         std::int64_t* o = reinterpret_cast<std::int64_t*>(offs.bytes.data());
-        for (std::size_t i = 0; i < n; ++i) { c[i] = std::int64_t(i); o[i] = std::int64_t(i + 1); }
+        for (std::size_t i = 0; i < n; ++i) { c[i] = std::int64_t(off + i); o[i] = std::int64_t(off + i + 1); }
     }
+
+    // the global size of an array (all ranks' rows), and its bytes per row
+    auto globalBytes = [&](const array& a) { return N*std::uint64_t(a.ncomp*(a.type == "Int32" ? 4 : 8)); };
 
     std::ostringstream xml;
     std::uint64_t offset = 0;
@@ -333,12 +398,12 @@ void writeVTP(const fs::path& file, particleFields& P)
     {
         xml << "        <DataArray type=\"" << a.type << "\" Name=\"" << a.name << "\" NumberOfComponents=\""
             << a.ncomp << "\" format=\"appended\" offset=\"" << offset << "\"/>\n";
-        offset += sizeof(std::uint64_t) + a.bytes.size();
+        offset += sizeof(std::uint64_t) + globalBytes(a);
     };
     xml << "<?xml version=\"1.0\"?>\n"
         << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
         << "  <PolyData>\n"
-        << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+        << "    <Piece NumberOfPoints=\"" << N << "\" NumberOfVerts=\"" << N
         << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
         << "      <PointData>\n";
     for (const auto& a : pointData) header(a);
@@ -348,6 +413,43 @@ void writeVTP(const fs::path& file, particleFields& P)
     header(conn);
     header(offs);
     xml << "      </Verts>\n    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _";
+    const std::string footer = "\n  </AppendedData>\n</VTKFile>\n";
+
+    if (collective)
+    {
+        // the serial file's bytes exactly: the master writes the XML, each array's
+        // length and the footer, every rank its rows of each array (MPI-IO)
+        MPI_File fh;
+        if (MPI_File_open(MPI_COMM_WORLD, file.c_str(), MPI_MODE_CREATE | MPI_MODE_WRONLY, MPI_INFO_NULL, &fh)
+            != MPI_SUCCESS)
+            fatalError("Cannot write " + file.string() + " (MPI-IO)", "writeVTP");
+        MPI_File_set_size(fh, 0);
+        const std::string head = xml.str();
+        bool ok = true;
+        auto put = [&](std::uint64_t at, const void* data, std::size_t bytes)
+        {
+            if (!bytes) return;
+            MPI_Status st;
+            ok = ok && MPI_File_write_at(fh, MPI_Offset(at), data, int(bytes), MPI_BYTE, &st) == MPI_SUCCESS;
+        };
+        std::uint64_t base = head.size();
+        if (Pstream::master()) put(0, head.data(), head.size());
+        auto raw = [&](const array& a)
+        {
+            const std::uint64_t nb = globalBytes(a), row = nb/std::max<std::uint64_t>(N, 1);
+            if (Pstream::master()) put(base, &nb, sizeof(nb));
+            put(base + sizeof(nb) + off*row, a.bytes.data(), a.bytes.size());
+            base += sizeof(nb) + nb;
+        };
+        for (const auto& a : pointData) raw(a);
+        raw(points);
+        raw(conn);
+        raw(offs);
+        if (Pstream::master()) put(base, footer.data(), footer.size());
+        MPI_File_close(&fh);
+        if (Pstream::reduceMin(ok ? 1.0 : 0.0) < 1) fatalError("Failed writing " + file.string() + " (disk full?)", "writeVTP");
+        return;
+    }
 
     std::ofstream os(file, std::ios::binary);
     if (!os) fatalError("Cannot write " + file.string(), "writeVTP");
@@ -363,7 +465,7 @@ void writeVTP(const fs::path& file, particleFields& P)
     raw(points);
     raw(conn);
     raw(offs);
-    os << "\n  </AppendedData>\n</VTKFile>\n";
+    os << footer;
     os.close();
     if (!os) fatalError("Failed writing " + file.string() + " (disk full?)", "writeVTP");
 }
@@ -378,20 +480,22 @@ bool parseTimeName(const std::string& name, scalar& t)
 
 } // namespace
 
-void writeParticleFiles(const fs::path& dir, particleFields& P, const particleFileMeta& meta, bool vtkhdf, bool vtp)
+void writeParticleFiles(const fs::path& dir, particleFields& P, const particleFileMeta& meta, bool vtkhdf, bool vtp,
+                        bool collective)
 {
     // The restart state must always be written
     (void)vtkhdf;
-    writeVTKHDF(dir / "particles.hdf", P, meta);
-    fsyncPath(dir / "particles.hdf");
+    writeVTKHDF(dir / "particles.hdf", P, meta, collective);
+    if (Pstream::master() || !collective) fsyncPath(dir / "particles.hdf");
     if (vtp)
     {
-        writeVTP(dir / "particles.vtp", P);
-        fsyncPath(dir / "particles.vtp");
+        writeVTP(dir / "particles.vtp", P, collective);
+        if (Pstream::master() || !collective) fsyncPath(dir / "particles.vtp");
     }
 }
 
-void readParticleFile(const fs::path& file, particleFields& P, particleFileMeta& meta)
+void readParticleFile(const fs::path& file, particleFields& P, particleFileMeta& meta, std::size_t part,
+                      std::size_t nParts)
 {
     if (!fs::exists(file))
         fatalError("Cannot open particle file " + file.string() + ": run sphSetParticles first, or check "
@@ -402,29 +506,31 @@ void readParticleFile(const fs::path& file, particleFields& P, particleFileMeta&
     h5 root(H5Gopen2(f, "VTKHDF", H5P_DEFAULT), H5Gclose);
     h5check(root, "open group /VTKHDF", file);
     const auto np = readDataset<std::int64_t>(root, "NumberOfPoints", 1, 1, file);
-    const std::size_t n = std::size_t(np[0]);
+    const std::size_t N = std::size_t(np[0]);
+    // this part's rows
+    const std::size_t r0 = N*part/nParts, r1 = N*(part + 1)/nParts, n = r1 - r0;
     P.resize(n);
     P.nOwned = n;
-    const auto pts = readDataset<double>(root, "Points", n, 3, file);
+    const auto pts = readDataset<double>(root, "Points", N, 3, file, true, r0, r1);
     for (std::size_t i = 0; i < n; ++i) { P.x[i] = pts[3*i]; P.y[i] = pts[3*i + 1]; P.z[i] = pts[3*i + 2]; }
     h5 pd(H5Gopen2(root, "PointData", H5P_DEFAULT), H5Gclose);
     h5check(pd, "open group /VTKHDF/PointData", file);
-    P.id = readDataset<std::int64_t>(pd, "id", n, 1, file);
-    P.kind = readDataset<std::int32_t>(pd, "kind", n, 1, file);
-    P.phase = readDataset<std::int32_t>(pd, "phase", n, 1, file);
-    P.patch = readDataset<std::int32_t>(pd, "patch", n, 1, file);
+    P.id = readDataset<std::int64_t>(pd, "id", N, 1, file, true, r0, r1);
+    P.kind = readDataset<std::int32_t>(pd, "kind", N, 1, file, true, r0, r1);
+    P.phase = readDataset<std::int32_t>(pd, "phase", N, 1, file, true, r0, r1);
+    P.patch = readDataset<std::int32_t>(pd, "patch", N, 1, file, true, r0, r1);
     auto split = [&](const char* name, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c)
     {
-        const auto v = readDataset<double>(pd, name, n, 3, file);
+        const auto v = readDataset<double>(pd, name, N, 3, file, true, r0, r1);
         for (std::size_t i = 0; i < n; ++i) { a[i] = v[3*i]; b[i] = v[3*i + 1]; c[i] = v[3*i + 2]; }
     };
     split("U", P.ux, P.uy, P.uz);
     split("acceleration", P.ax, P.ay, P.az);
-    P.rho = readDataset<double>(pd, "rho", n, 1, file);
-    P.p = readDataset<double>(pd, "p", n, 1, file);
-    P.m = readDataset<double>(pd, "mass", n, 1, file);
-    P.V = readDataset<double>(pd, "volume", n, 1, file);
-    P.drho = readDataset<double>(pd, "drho", n, 1, file);
+    P.rho = readDataset<double>(pd, "rho", N, 1, file, true, r0, r1);
+    P.p = readDataset<double>(pd, "p", N, 1, file, true, r0, r1);
+    P.m = readDataset<double>(pd, "mass", N, 1, file, true, r0, r1);
+    P.V = readDataset<double>(pd, "volume", N, 1, file, true, r0, r1);
+    P.drho = readDataset<double>(pd, "drho", N, 1, file, true, r0, r1);
     P.resize(n);   // work fields to size
 
     h5 g(H5Gopen2(f, "sph4foam", H5P_DEFAULT), H5Gclose);
@@ -445,22 +551,33 @@ void readParticleFile(const fs::path& file, particleFields& P, particleFileMeta&
 }
 
 void writeTimeDirectory(const fs::path& caseDir, const std::string& timeName, particleFields& P,
-                        const particleFileMeta& meta, bool vtkhdf, bool vtp)
+                        const particleFileMeta& meta, bool vtkhdf, bool vtp, bool collective)
 {
-    const std::string pid = std::to_string(::getpid());
+    // a collective write: the master prepares the hidden directory (its pid names
+    // it), all ranks write into it, the master renames it
+    const std::string pid = collective ? Pstream::broadcast(std::to_string(::getpid())) : std::to_string(::getpid());
     const fs::path tmp = caseDir / ("." + timeName + ".tmp" + pid);
     const fs::path target = caseDir / timeName;
     std::error_code ec;
-    fs::remove_all(tmp, ec);
-    fs::create_directories(tmp);
-    // keep any other files the user put in an existing time directory
-    if (fs::is_directory(target))
-        for (const auto& e : fs::directory_iterator(target))
-        {
-            const auto fn = e.path().filename().string();
-            if (fn != "particles.hdf" && fn != "particles.vtp") fs::copy(e.path(), tmp / fn, fs::copy_options::recursive);
-        }
-    writeParticleFiles(tmp, P, meta, vtkhdf, vtp);
+    if (!collective || Pstream::master())
+    {
+        fs::remove_all(tmp, ec);
+        fs::create_directories(tmp);
+        // keep any other files the user put in an existing time directory
+        if (fs::is_directory(target))
+            for (const auto& e : fs::directory_iterator(target))
+            {
+                const auto fn = e.path().filename().string();
+                if (fn != "particles.hdf" && fn != "particles.vtp") fs::copy(e.path(), tmp / fn, fs::copy_options::recursive);
+            }
+    }
+    if (collective) Pstream::barrier();
+    writeParticleFiles(tmp, P, meta, vtkhdf, vtp, collective);
+    if (collective)
+    {
+        Pstream::barrier();
+        if (!Pstream::master()) { Pstream::barrier(); return; }
+    }
     fsyncPath(tmp);
     if (fs::exists(target))
     {
@@ -472,6 +589,7 @@ void writeTimeDirectory(const fs::path& caseDir, const std::string& timeName, pa
     }
     else fs::rename(tmp, target);
     fsyncPath(caseDir);
+    if (collective) Pstream::barrier();
 }
 
 std::vector<std::pair<scalar, std::string>> listTimes(const fs::path& caseDir)

@@ -64,16 +64,25 @@ struct particleFileMeta
     std::vector<double> subdomain;
 };
 
-//- Write particles [0, nOwned) to <dir>/particles.hdf (and .vtp if asked)
+//- Write particles [0, nOwned) to <dir>/particles.hdf (and .vtp if asked).
+//  collective: every rank of a parallel run calls it with its own particles, and
+//  together they write one file of each kind, the ranks' particles in rank order
+//  (parallel HDF5 and MPI-IO; the same layout as a serial file)
 void writeParticleFiles(const std::filesystem::path& dir, particleFields& P,
-                        const particleFileMeta& meta, bool vtkhdf, bool vtp);
+                        const particleFileMeta& meta, bool vtkhdf, bool vtp, bool collective = false);
 
-//- Read <file> (particles.hdf); fills every state field and the metadata
-void readParticleFile(const std::filesystem::path& file, particleFields& P, particleFileMeta& meta);
+//- Read <file> (particles.hdf); fills every state field and the metadata. With
+//  nParts > 1: only part 'part' of nParts contiguous row ranges (a parallel
+//  start: each rank reads a slice, then the particles go to their owners);
+//  nextId falls back to the slice's largest id when the file has none
+void readParticleFile(const std::filesystem::path& file, particleFields& P, particleFileMeta& meta,
+                      std::size_t part = 0, std::size_t nParts = 1);
 
-//- Atomically write the time directory <case>/<timeName>/
+//- Atomically write the time directory <case>/<timeName>/ (collective: by all
+//  ranks together, the master creating and renaming the hidden directory)
 void writeTimeDirectory(const std::filesystem::path& caseDir, const std::string& timeName,
-                        particleFields& P, const particleFileMeta& meta, bool vtkhdf, bool vtp);
+                        particleFields& P, const particleFileMeta& meta, bool vtkhdf, bool vtp,
+                        bool collective = false);
 
 //- Complete written times of a case (directories named by a number holding
 //  particles.hdf), sorted by time

@@ -95,6 +95,22 @@ long long Pstream::reduceSum(long long v)
     return r;
 }
 
+long long Pstream::exscanSum(long long v)
+{
+    if (!parRun_) return 0;
+    commTimer t(commSeconds_);
+    long long r = 0;
+    MPI_Exscan(&v, &r, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+    return rank_ == 0 ? 0 : r;
+}
+
+std::string Pstream::broadcast(const std::string& s)
+{
+    std::vector<char> b(s.begin(), s.end());
+    broadcastBytes(b);
+    return std::string(b.begin(), b.end());
+}
+
 void Pstream::reduceSum(std::vector<long long>& v)
 {
     if (!parRun_ || v.empty()) return;

@@ -19,6 +19,7 @@ Description
 #include "primitives.H"
 
 #include <cstring>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -44,6 +45,10 @@ public:
     static double reduceMax(double v);
     static double reduceMin(double v);
     static long long reduceSum(long long v);
+    //- Sum of v over the ranks before this one (0 on the master)
+    static long long exscanSum(long long v);
+    //- A master's string on every rank
+    static std::string broadcast(const std::string& s);
     static void reduceSum(std::vector<long long>& v);
     static void reduceMax(std::vector<double>& v);
     //- Sum of doubles in MPI's order: for logged figures only (not bitwise across rank counts)
