@@ -189,6 +189,8 @@ def test_start_from_sphDecomposePar(tmp_path):
     log = run_parallel("sphFoam", case, 3)
     assert "processor directories" in log
     assert_same(serial / "0.02" / "particles.hdf", case / "0.02" / "particles.hdf")
+    with h5py.File(case / "0.02" / "particles.hdf", "r") as f:     # a whole file, not a processor file
+        assert "processor" not in f["sph4foam"].attrs and "subdomain" not in f["sph4foam"].attrs
 
 
 def test_particle_order_is_not_state(tmp_path):
@@ -242,9 +244,15 @@ def test_killed_parallel_run_restarts_from_last_complete_time(tmp_path):
     deadline = time.time() + 120
     while time.time() < deadline and len(time_series(case)) < 5:
         time.sleep(0.01)
-    ranks = subprocess.run(["pgrep", "-x", "sphFoam"], capture_output=True, text=True).stdout.split()
+    # this run's ranks only: the sphFoam processes below mpirun
+    def descendants(pid):
+        kids = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True).stdout.split()
+        return [int(k) for k in kids] + [d for k in kids for d in descendants(int(k))]
+    ranks = [p for p in descendants(proc.pid)
+             if open(f"/proc/{p}/comm").read().strip() == "sphFoam"]
+    assert ranks, "no rank found below mpirun"
     for pid in ranks:
-        os.kill(int(pid), signal.SIGKILL)
+        os.kill(pid, signal.SIGKILL)
     proc.wait(timeout=60)
     times = time_series(case)
     assert 5 <= len(times) < len(time_series(serial)), "the run was not interrupted"

@@ -150,8 +150,8 @@ void distribute(parallelSetup& ps, particleFields& P, std::vector<Vec3>& boxMin,
     std::vector<long long> counts;
     const std::vector<char> g = Pstream::allGatherBytes(buf, &counts);
     const std::size_t rec = 3*sizeof(scalar) + sizeof(std::int32_t), nAll = g.size()/rec;
-    particleFields where;
-    where.resize(nAll);
+    particleFields where;                   // positions and kinds only: what decompose reads
+    where.x.resize(nAll); where.y.resize(nAll); where.z.resize(nAll); where.kind.resize(nAll);
     const char* q = g.data();
     for (std::size_t i = 0; i < nAll; ++i)
     {
@@ -175,11 +175,12 @@ void distribute(parallelSetup& ps, particleFields& P, std::vector<Vec3>& boxMin,
     for (const auto& b : ps.dec.boxes()) { boxMin.push_back(b.min); boxMax.push_back(b.max); }
 }
 
-//- This rank's work: the sum of its particles' cost weights (sphSolver::costWeights)
-scalar rankWeight(const std::vector<scalar>& cost)
+//- This rank's work: the sum of its particles' cost weights (sphSolver::costWeights,
+//  whole numbers: the sum is exact, so every rank takes the same rebalance branch)
+long long rankWeight(const std::vector<scalar>& cost)
 {
-    scalar w = 0;
-    for (scalar c : cost) w += c;
+    long long w = 0;
+    for (scalar c : cost) w += (long long)c;
     return w;
 }
 
@@ -189,7 +190,7 @@ int main(int argc, char** argv)
 {
     for (int i = 1; i < argc; ++i)
         if (std::string(argv[i]) == "-parallel") { Pstream::init(argc, argv); break; }
-    nullBuffer nullBuf;
+    static nullBuffer nullBuf;             // outlives main: cout is flushed at exit
     if (!Pstream::master()) std::cout.rdbuf(&nullBuf);
     argList args(argc, argv, "sphFoam", "Weakly-compressible multiphase SPH solver for liquid atomization");
     args.addBoolOption("postProcess", "Execute function objects on the written times and exit");
@@ -281,6 +282,10 @@ int main(int argc, char** argv)
             P.nOwned = P.size();
             meta.nextId = label(Pstream::reduceMax(double(meta.nextId)));
             nTotal = label(Pstream::reduceSum((long long)P.size()));
+            // the files this run writes are whole ones, not processor files
+            meta.processor = -1;
+            meta.nProcessors = 0;
+            meta.subdomain.clear();
             std::cout << "Starting from the processor directories' time " << startName << " (sphDecomposePar)\n";
         }
         else
@@ -327,7 +332,7 @@ int main(int argc, char** argv)
         std::string limiter;
         scalar dtLast = 0, dtReference = 0;
         std::string lastWrite = startName;
-        label lastBalance = 0, nBalances = 0;
+        label lastCheck = 0, nBalances = 0;
         double commAtLog = 0, wallAtLog = clockSeconds(), haloAtLog = 0;
         long long bytesAtLog = 0, haloBytesAtLog = 0;
         label stepsAtLog = 0;
@@ -352,11 +357,12 @@ int main(int argc, char** argv)
             // dynamic load balancing on the ranks' work, max/mean, measured by the
             // particles' cost weights (1 + neighbours): checked after the first step
             // (the start's decomposition only counts particles), then every minInterval
-            if (Pstream::parRun() && ps.balance.enabled && (steps == 1 || steps - lastBalance >= ps.balance.minInterval))
+            if (Pstream::parRun() && ps.balance.enabled && (steps == 1 || steps - lastCheck >= ps.balance.minInterval))
             {
+                lastCheck = steps;
                 const std::vector<scalar>& cost = solver.costWeights();
-                const scalar w = rankWeight(cost);
-                const scalar wMax = Pstream::reduceMax(w), wSum = Pstream::reduceSumLog(w);
+                const long long w = rankWeight(cost);
+                const scalar wMax = Pstream::reduceMax(double(w)), wSum = double(Pstream::reduceSum(w));
                 const scalar imbalance = wSum > 0 ? wMax*Pstream::nProcs()/wSum : 1;
                 if (imbalance > ps.balance.maxImbalance)
                 {
@@ -369,10 +375,11 @@ int main(int argc, char** argv)
                         putBytes(buf, P.x[i]); putBytes(buf, P.y[i]); putBytes(buf, P.z[i]);
                         putBytes(buf, cost[i]);
                     }
-                    const std::vector<char> g = Pstream::allGatherBytes(buf);
+                    std::vector<long long> counts;
+                    const std::vector<char> g = Pstream::allGatherBytes(buf, &counts);
                     const std::size_t rec = 4*sizeof(scalar), nAll = g.size()/rec;
-                    particleFields where;
-                    where.resize(nAll);
+                    particleFields where;               // positions only: what decompose reads with weights
+                    where.x.resize(nAll); where.y.resize(nAll); where.z.resize(nAll);
                     std::vector<scalar> wAll(nAll);
                     const char* q = g.data();
                     for (std::size_t i = 0; i < nAll; ++i)
@@ -386,17 +393,14 @@ int main(int argc, char** argv)
                     for (std::size_t i = 0; i < nAll; ++i) wNew[proc[i]] += wAll[i];
                     const scalar after = *std::max_element(wNew.begin(), wNew.end())*Pstream::nProcs()/std::max(wSum, 1e-300);
                     // particles that change rank (those of this rank: its slice of the gather)
-                    std::vector<long long> counts;
-                    Pstream::allGatherBytes(std::vector<char>(P.nOwned), &counts);
                     std::size_t off = 0;
-                    for (int r = 0; r < Pstream::myProcNo(); ++r) off += std::size_t(counts[r]);
+                    for (int r = 0; r < Pstream::myProcNo(); ++r) off += std::size_t(counts[r])/rec;
                     long long moved = 0;
                     for (std::size_t i = 0; i < P.nOwned; ++i) moved += proc[off + i] != Pstream::myProcNo();
                     moved = Pstream::reduceSum(moved);
                     boxMin.clear(); boxMax.clear();
                     for (const auto& b : ps.dec.boxes()) { boxMin.push_back(b.min); boxMax.push_back(b.max); }
                     solver.setDecomposition(boxMin, boxMax);
-                    lastBalance = steps;
                     ++nBalances;
                     std::cout << "Load balancing at step " << rt.timeIndex() << ": imbalance " << imbalance << " > "
                               << ps.balance.maxImbalance << " (work max/mean; a particle's work 1 + its neighbours, "
@@ -553,6 +557,16 @@ int main(int argc, char** argv)
             Pstream::abort(1);
         }
         e.report(std::cerr);
+        return 1;
+    }
+    catch (const std::exception& e)
+    {
+        // not one of ours (file system, bad allocation): still end every rank
+        std::cout.flush();
+        std::cerr << "\n--> FOAM FATAL ERROR: " << (Pstream::parRun() ? "[processor " + std::to_string(Pstream::myProcNo())
+                                                                       + "] " : std::string()) << e.what() << "\n\nFOAM exiting\n";
+        std::cerr.flush();
+        if (Pstream::parRun()) Pstream::abort(1);
         return 1;
     }
     Pstream::finalize();

@@ -341,25 +341,25 @@ void writeVTP(const fs::path& file, particleFields& P, bool collective)
     // a collective file: this rank's rows [off, off + n) of N
     const std::uint64_t off = collective ? std::uint64_t(Pstream::exscanSum((long long)n)) : 0;
     const std::uint64_t N = collective ? std::uint64_t(Pstream::reduceSum((long long)n)) : n;
-    struct array { std::string name, type; int ncomp; std::vector<char> bytes; };
+    struct array { std::string name, type; int ncomp; std::vector<char> bytes; std::size_t elem; };
     std::vector<array> pointData;
     auto addScalar = [&](const std::string& name, const std::vector<double>& v)
     {
-        array a{name, "Float64", 1, std::vector<char>(n*sizeof(double))};
+        array a{name, "Float64", 1, std::vector<char>(n*sizeof(double)), sizeof(double)};
         std::memcpy(a.bytes.data(), v.data(), n*sizeof(double));
         pointData.push_back(std::move(a));
     };
     auto addInt = [&](const std::string& name, const auto& v, const char* type)
     {
         using T = typename std::decay_t<decltype(v)>::value_type;
-        array a{name, type, 1, std::vector<char>(n*sizeof(T))};
+        array a{name, type, 1, std::vector<char>(n*sizeof(T)), sizeof(T)};
         std::memcpy(a.bytes.data(), v.data(), n*sizeof(T));
         pointData.push_back(std::move(a));
     };
     auto addTriple = [&](const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
                          const std::vector<double>& z)
     {
-        array a{name, "Float64", 3, std::vector<char>(3*n*sizeof(double))};
+        array a{name, "Float64", 3, std::vector<char>(3*n*sizeof(double)), sizeof(double)};
         double* d = reinterpret_cast<double*>(a.bytes.data());
         for (std::size_t i = 0; i < n; ++i) { d[3*i] = x[i]; d[3*i + 1] = y[i]; d[3*i + 2] = z[i]; }
         pointData.push_back(std::move(a));
@@ -375,14 +375,14 @@ void writeVTP(const fs::path& file, particleFields& P, bool collective)
     addScalar("mass", P.m);
     addScalar("volume", P.V);
 
-    array points{"Points", "Float64", 3, {}};
+    array points{"Points", "Float64", 3, {}, sizeof(double)};
     {
         std::vector<double> tmp(3*n);
         for (std::size_t i = 0; i < n; ++i) { tmp[3*i] = P.x[i]; tmp[3*i + 1] = P.y[i]; tmp[3*i + 2] = P.z[i]; }
         points.bytes.resize(tmp.size()*sizeof(double));
         std::memcpy(points.bytes.data(), tmp.data(), points.bytes.size());
     }
-    array conn{"connectivity", "Int64", 1, std::vector<char>(n*8)}, offs{"offsets", "Int64", 1, std::vector<char>(n*8)};
+    array conn{"connectivity", "Int64", 1, std::vector<char>(n*8), 8}, offs{"offsets", "Int64", 1, std::vector<char>(n*8), 8};
     {
         std::int64_t* c = reinterpret_cast<std::int64_t*>(conn.bytes.data());
         std::int64_t* o = reinterpret_cast<std::int64_t*>(offs.bytes.data());
@@ -390,7 +390,7 @@ void writeVTP(const fs::path& file, particleFields& P, bool collective)
     }
 
     // the global size of an array (all ranks' rows), and its bytes per row
-    auto globalBytes = [&](const array& a) { return N*std::uint64_t(a.ncomp*(a.type == "Int32" ? 4 : 8)); };
+    auto globalBytes = [&](const array& a) { return N*std::uint64_t(a.ncomp*a.elem); };
 
     std::ostringstream xml;
     std::uint64_t offset = 0;
@@ -428,9 +428,15 @@ void writeVTP(const fs::path& file, particleFields& P, bool collective)
         bool ok = true;
         auto put = [&](std::uint64_t at, const void* data, std::size_t bytes)
         {
-            if (!bytes) return;
-            MPI_Status st;
-            ok = ok && MPI_File_write_at(fh, MPI_Offset(at), data, int(bytes), MPI_BYTE, &st) == MPI_SUCCESS;
+            // in pieces of at most 1 GiB (MPI counts are int)
+            const char* c = static_cast<const char*>(data);
+            for (std::size_t done = 0; done < bytes && ok;)
+            {
+                const std::size_t k = std::min<std::size_t>(bytes - done, std::size_t(1) << 30);
+                MPI_Status st;
+                ok = MPI_File_write_at(fh, MPI_Offset(at + done), c + done, int(k), MPI_BYTE, &st) == MPI_SUCCESS;
+                done += k;
+            }
         };
         std::uint64_t base = head.size();
         if (Pstream::master()) put(0, head.data(), head.size());

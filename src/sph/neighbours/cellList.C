@@ -63,7 +63,7 @@ void cellList::sortOwned(particleFields& P)
         const scalar lo = box_.min[d], hi = box_.max[d], L = hi - lo;
         for (std::size_t i = 0; i < nOwned_; ++i)
         {
-            if (v[i] < lo) v[i] += L;
+            if (v[i] < lo) { v[i] += L; if (v[i] >= hi) v[i] = lo; }   // lo - tiny + L rounds to hi
             else if (v[i] >= hi) v[i] -= L;
         }
     }

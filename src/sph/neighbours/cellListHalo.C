@@ -59,11 +59,7 @@ void cellList::updateRemote(std::initializer_list<std::vector<scalar>*> fields)
         const scalar* q = reinterpret_cast<const scalar*>(recv[k].data());
         const std::size_t o = remoteRecvOffset_[k];
         for (std::size_t g = 0; g < remoteRecvCount_[k]; ++g)
-            for (std::vector<scalar>* f : fields)
-            {
-                if (f->size() < o + g + 1) f->resize(o + g + 1);
-                (*f)[o + g] = *q++;
-            }
+            for (std::vector<scalar>* f : fields) (*f)[o + g] = *q++;   // sized to owned + ghosts by the caller
     }
 }
 

@@ -2,6 +2,7 @@
 #include "error.H"
 
 #include <mpi.h>
+#include <algorithm>
 #include <chrono>
 #include <numeric>
 
@@ -194,6 +195,14 @@ std::vector<std::vector<char>> Pstream::allToAllBytes(const std::vector<std::vec
     std::vector<long long> sc(size_), rc(size_);
     for (int q = 0; q < size_; ++q) sc[q] = (long long)send[q].size();
     MPI_Alltoall(sc.data(), 1, MPI_LONG_LONG, rc.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD);
+    long long most = 0;
+    for (int q = 0; q < size_; ++q) most = std::max(most, std::max(sc[q], rc[q]));
+    // a collective check: every rank fails alike, none waits in a half-posted exchange
+    long long mostAll = 0;
+    MPI_Allreduce(&most, &mostAll, 1, MPI_LONG_LONG, MPI_MAX, MPI_COMM_WORLD);
+    if (mostAll > 2147483647LL)
+        fatalError(msg() << "a message of " << mostAll << " bytes exceeds MPI's 2 GiB count: run on more ranks "
+                   "(fewer particles per rank)", "Pstream::allToAllBytes");
     std::vector<std::vector<char>> recv(size_);
     std::vector<MPI_Request> req;
     req.reserve(2*size_);

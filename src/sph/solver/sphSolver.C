@@ -939,7 +939,7 @@ void sphSolver::afterStep()
             const scalar L = box.max[d] - box.min[d];
             if (box.periodic[d])
             {
-                if (v < box.min[d]) v += L;
+                if (v < box.min[d]) { v += L; if (v >= box.max[d]) v = box.min[d]; }   // min - tiny + L rounds to max
                 else if (v >= box.max[d]) v -= L;
             }
             else if (!(v >= box.min[d] && v <= box.max[d]))
@@ -991,6 +991,10 @@ void sphSolver::afterStep()
         std::vector<scalar> c(keep.size());
         for (std::size_t k = 0; k < keep.size(); ++k) c[k] = cost_[keep[k]];
         cost_.swap(c);
+        // the stranded flags of the last force pass follow their particles (statistics)
+        std::vector<std::uint8_t> st(keep.size(), 0);
+        for (std::size_t k = 0; k < keep.size(); ++k) st[k] = keep[k] < stranded_.size() ? stranded_[keep[k]] : 0;
+        stranded_.swap(st);
     }
 }
 
