@@ -297,3 +297,27 @@ def test_two_phase_dambreak_air_np2(tmp_path):
     run_parallel("sphFoam", par, 2)
     for t in ("0.002", "0.004"):
         assert_same(case / t / "particles.hdf", par / t / "particles.hdf")
+
+
+def test_model_options_across_ranks(tmp_path):
+    """The opt-in terms: HuAdams pressure with the blended interface pressure (the
+    distance to the interface across ranks), and Skillen particle shifting (the
+    concentration gradient) in a channel with an inlet and an outlet."""
+    drop = copy_case(TUTORIALS / "squareDroplet" / "2D", tmp_path / "serial" / "drop")
+    write(drop, "system/resolution", "spacing 0.04;\n")
+    write(drop, "system/controlDict.quick", "endTime 0.06; writeInterval 0.03;\n")
+    pp = (drop / "constant/phaseProperties").read_text()
+    (drop / "constant/phaseProperties").write_text(pp + "\npressureForce HuAdams;\ninterfacePressure blended;\n")
+    chan = _channel(tmp_path / "serial")
+    sch = (chan / "system/sphSchemes").read_text()
+    (chan / "system/sphSchemes").write_text(sch + "\nparticleShifting { type Skillen; coefficient 2; maxShift 0.1; }\n")
+    for case, n, method in ((drop, 2, "rcb"), (chan, 3, "simple")):
+        run("sphSetParticles", case)
+        log = run("sphFoam", case)
+        assert steps(log) >= 100
+        assert ("Hu and Adams" in log and "blended" in log) if case is drop else ("shifting" in log.lower())
+        par = _clone(case, "np%d%s" % (n, case.name))
+        decompose_dict(par, n, method, "simpleCoeffs { n (3 1 1); delta 0.001; }" if method == "simple" else "")
+        run_parallel("sphFoam", par, n)
+        last = time_series(case)[-1][1].parent.name
+        assert_same(case / last / "particles.hdf", par / last / "particles.hdf")

@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <optional>
+#include <cstring>
 
 #include <algorithm>
 #include <cmath>
@@ -172,7 +173,26 @@ std::size_t cellList::makeGhosts(particleFields& P)
                 remoteShift[t.proc].push_back(t.shift);
             }
         }
-    for (std::size_t q = 0; q < send.size(); ++q) P.pack(remoteSend_[q], remoteShift[q], send[q]);
+    // a remote ghost's first record holds what the neighbour search reads: id, kind,
+    // phase, patch and the (shifted) predicted position; every other field a pass
+    // reads of a ghost comes with the update after the pass that computes it
+    for (std::size_t q = 0; q < send.size(); ++q)
+    {
+        const auto& list = remoteSend_[q];
+        auto& b = send[q];
+        b.resize(list.size()*ghostRecordBytes);
+        char* w = b.data();
+        for (std::size_t k = 0; k < list.size(); ++k)
+        {
+            const std::uint32_t i = list[k];
+            const Vec3& S = remoteShift[q][k];
+            const scalar pos[3] = {P.xp[i] + S.x, P.yp[i] + S.y, P.zp[i] + S.z};
+            const std::int32_t ints[3] = {P.kind[i], P.phase[i], P.patch[i]};
+            std::memcpy(w, &P.id[i], sizeof(label)); w += sizeof(label);
+            std::memcpy(w, ints, sizeof(ints)); w += sizeof(ints);
+            std::memcpy(w, pos, sizeof(pos)); w += sizeof(pos);
+        }
+    }
     const std::size_t ng = ghostSource_.size();
     P.reserve(nOwned_ + ng);
     for (std::size_t g = 0; g < ng; ++g)
@@ -191,7 +211,7 @@ std::size_t cellList::makeGhosts(particleFields& P)
     {
         const std::vector<std::vector<char>> recv = Pstream::allToAllBytes(send);
         std::vector<std::vector<std::uint32_t>> sendLists;
-        const std::size_t rb = P.recordBytes();
+        const std::size_t rb = ghostRecordBytes;
         for (int q = 0; q < int(boxMin_.size()); ++q)
         {
             if (q == me_) continue;
@@ -201,9 +221,20 @@ std::size_t cellList::makeGhosts(particleFields& P)
             sendLists.push_back(remoteSend_[q]);
             remoteRecvOffset_.push_back(P.size());
             remoteRecvCount_.push_back(nr);
-            P.unpackAppend(recv[q]);
-            // ghosts are positioned at xp; their x is the same point
-            for (std::size_t i = P.size() - nr; i < P.size(); ++i) { P.x[i] = P.xp[i]; P.y[i] = P.yp[i]; P.z[i] = P.zp[i]; }
+            const std::size_t i0 = P.size();
+            P.resize(i0 + nr);                      // the other fields zero until their update
+            const char* r = recv[q].data();
+            for (std::size_t i = i0; i < i0 + nr; ++i)
+            {
+                std::int32_t ints[3];
+                scalar pos[3];
+                std::memcpy(&P.id[i], r, sizeof(label)); r += sizeof(label);
+                std::memcpy(ints, r, sizeof(ints)); r += sizeof(ints);
+                std::memcpy(pos, r, sizeof(pos)); r += sizeof(pos);
+                P.kind[i] = ints[0]; P.phase[i] = ints[1]; P.patch[i] = ints[2];
+                // ghosts are positioned at xp; their x is the same point
+                P.x[i] = P.xp[i] = pos[0]; P.y[i] = P.yp[i] = pos[1]; P.z[i] = P.zp[i] = pos[2];
+            }
             nRemoteGhosts_ += nr;
         }
         remoteSend_.swap(sendLists);

@@ -216,6 +216,8 @@ private:
     std::vector<std::size_t> remoteRecvOffset_, remoteRecvCount_;
     std::size_t nRemoteGhosts_ = 0;
     void updateRemote(std::initializer_list<std::vector<scalar>*> fields);
+    //- A remote ghost's first record: id, kind, phase, patch, xp, yp, zp
+    static constexpr std::size_t ghostRecordBytes = sizeof(label) + 3*sizeof(std::int32_t) + 3*sizeof(scalar);
     bool inDilatedBox(int q, scalar x, scalar y, scalar z, scalar pad) const;
 
     std::vector<std::uint32_t> start_, nbr_;
