@@ -333,7 +333,7 @@ int main(int argc, char** argv)
         scalar dtLast = 0, dtReference = 0;
         std::string lastWrite = startName;
         label lastCheck = 0, nBalances = 0;
-        double commAtLog = 0, wallAtLog = clockSeconds(), haloAtLog = 0;
+        double commAtLog = 0, wallAtLog = clockSeconds(), haloAtLog = 0, haloWorkAtLog = 0;
         long long bytesAtLog = 0, haloBytesAtLog = 0;
         label stepsAtLog = 0;
         Pstream::resetCounters();
@@ -463,13 +463,14 @@ int main(int argc, char** argv)
                     const double wall = clockSeconds();
                     const long long bytes = Pstream::bytesSent(), hBytes = Pstream::haloBytesSent();
                     const double comm = Pstream::commSeconds(), halo = Pstream::haloSeconds();
+                    const double haloWork = Pstream::haloWorkSeconds();
                     const label dSteps = std::max<label>(steps - stepsAtLog, 1);
                     const double owned = double(P.nOwned), span = std::max(wall - wallAtLog, 1e-300);
                     const double work = span - (comm - commAtLog);      // this rank's time outside MPI
                     std::vector<double> mx{owned, -owned, double(bytes - bytesAtLog)/dSteps,
                                            double(hBytes - haloBytesAtLog)/dSteps,
                                            (comm - commAtLog)/span, (halo - haloAtLog)/span, -(halo - haloAtLog)/span,
-                                           work};
+                                           work, (haloWork - haloWorkAtLog)/span};
                     Pstream::reduceMax(mx);
                     const double workMean = Pstream::reduceSumLog(work)/Pstream::nProcs();
                     const double total = double(s.nFluid + s.nWall + s.nInletBuffer + s.nOutletBuffer);
@@ -478,12 +479,13 @@ int main(int argc, char** argv)
                               << " (all ranks, " << s.nRemoteGhosts/std::max(total, 1.0) << " per owned), sent per step "
                               << mx[2] << " B (halo " << mx[3] << " B; max rank), halo "
                               << 100*mx[5] << " % of the time, all communication " << 100*mx[4] << " % (max rank; "
-                              << "halo on the least waiting rank " << -100*mx[6] << " %), work imbalance "
+                              << "halo on the least waiting rank " << -100*mx[6] << " %; choosing, packing and "
+                              << "unpacking ghosts " << 100*mx[8] << " %), work imbalance "
                               << mx[7]/std::max(workMean, 1e-300) << " (time outside MPI, max/mean)";
                     if (!model.openBoundaries.empty()) std::cout << ", mirror requests " << s.nMirrorRequestsTotal << " (total)";
                     std::cout << ", rebalances " << nBalances << "\n";
                     bytesAtLog = bytes; commAtLog = comm; wallAtLog = wall; stepsAtLog = steps;
-                    haloBytesAtLog = hBytes; haloAtLog = halo;
+                    haloBytesAtLog = hBytes; haloAtLog = halo; haloWorkAtLog = haloWork;
                 }
                 std::cout << "Progress " << std::fixed << std::setprecision(1) << 100*frac << " %  ETA "
                           << hms(eta) << std::defaultfloat << std::setprecision(6) << "\n"

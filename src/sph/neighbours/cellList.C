@@ -154,6 +154,7 @@ std::size_t cellList::makeGhosts(particleFields& P)
     const bool parallel = boxMin_.size() > 1;
     std::optional<Pstream::haloScope> halo;       // the parallel part counts as halo time
     if (parallel) halo.emplace();
+    double t0 = Pstream::wtime();
     std::vector<std::vector<char>> send(parallel ? boxMin_.size() : 0);
     remoteSend_.assign(boxMin_.size(), {});
     std::vector<std::vector<Vec3>> remoteShift(boxMin_.size());
@@ -209,7 +210,9 @@ std::size_t cellList::makeGhosts(particleFields& P)
     nRemoteGhosts_ = 0;
     if (parallel)
     {
+        Pstream::addHaloWork(Pstream::wtime() - t0);
         const std::vector<std::vector<char>> recv = Pstream::allToAllBytes(send);
+        t0 = Pstream::wtime();
         std::vector<std::vector<std::uint32_t>> sendLists;
         const std::size_t rb = ghostRecordBytes;
         for (int q = 0; q < int(boxMin_.size()); ++q)
@@ -238,6 +241,7 @@ std::size_t cellList::makeGhosts(particleFields& P)
             nRemoteGhosts_ += nr;
         }
         remoteSend_.swap(sendLists);
+        Pstream::addHaloWork(Pstream::wtime() - t0);
     }
     halo.reset();
     buildIndex(P);

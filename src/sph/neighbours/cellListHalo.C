@@ -16,6 +16,7 @@ std::size_t cellList::migrate(particleFields& P)
     std::vector<std::uint32_t> keep;
     keep.reserve(n);
     std::size_t nSent = 0;
+    double t0 = Pstream::wtime();
     std::vector<std::vector<std::uint32_t>> leaving(boxMin_.size());
     for (std::size_t i = 0; i < n; ++i)
     {
@@ -32,9 +33,12 @@ std::size_t cellList::migrate(particleFields& P)
         P.resize(keep.size());
     }
     P.nOwned = P.size();
+    Pstream::addHaloWork(Pstream::wtime() - t0);
     const std::vector<std::vector<char>> recv = Pstream::allToAllBytes(send);
+    t0 = Pstream::wtime();
     for (int q = 0; q < int(recv.size()); ++q)
         if (q != me_ && !recv[q].empty()) P.unpackAppend(recv[q]);
+    Pstream::addHaloWork(Pstream::wtime() - t0);
     P.nOwned = P.size();
     return nSent;
 }
@@ -43,6 +47,7 @@ void cellList::updateRemote(std::initializer_list<std::vector<scalar>*> fields)
 {
     Pstream::haloScope halo;
     const std::size_t nf = fields.size(), nq = remoteProcs_.size();
+    double t0 = Pstream::wtime();
     std::vector<std::vector<char>> send(nq), recv(nq);
     for (std::size_t k = 0; k < nq; ++k)
     {
@@ -53,7 +58,9 @@ void cellList::updateRemote(std::initializer_list<std::vector<scalar>*> fields)
             for (std::vector<scalar>* f : fields) *q++ = (*f)[s];
         recv[k].resize(remoteRecvCount_[k]*nf*sizeof(scalar));
     }
+    Pstream::addHaloWork(Pstream::wtime() - t0);
     Pstream::exchangeBytes(remoteProcs_, send, recv, 72);
+    t0 = Pstream::wtime();
     for (std::size_t k = 0; k < nq; ++k)
     {
         const scalar* q = reinterpret_cast<const scalar*>(recv[k].data());
@@ -61,6 +68,7 @@ void cellList::updateRemote(std::initializer_list<std::vector<scalar>*> fields)
         for (std::size_t g = 0; g < remoteRecvCount_[k]; ++g)
             for (std::vector<scalar>* f : fields) (*f)[o + g] = *q++;   // sized to owned + ghosts by the caller
     }
+    Pstream::addHaloWork(Pstream::wtime() - t0);
 }
 
 } // namespace sph

@@ -16,6 +16,12 @@ long long Pstream::bytesSent_ = 0;
 long long Pstream::haloBytes_ = 0;
 double Pstream::commSeconds_ = 0;
 double Pstream::haloSeconds_ = 0;
+double Pstream::haloWorkSeconds_ = 0;
+
+double Pstream::wtime()
+{
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 Pstream::haloScope::haloScope() : t0_(parRun_ ? MPI_Wtime() : 0), b0_(bytesSent_) {}
 

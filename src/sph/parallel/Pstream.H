@@ -87,7 +87,12 @@ public:
     //  their packing and unpacking (and the wait for the slowest neighbour)
     static long long haloBytesSent() { return haloBytes_; }
     static double haloSeconds() { return haloSeconds_; }
-    static void resetCounters() { bytesSent_ = 0; commSeconds_ = 0; haloBytes_ = 0; haloSeconds_ = 0; }
+    //- Of the halo time, the local work: choosing, packing and unpacking ghosts
+    //  (no MPI call, no waiting)
+    static double haloWorkSeconds() { return haloWorkSeconds_; }
+    static void addHaloWork(double s) { haloWorkSeconds_ += s; }
+    static double wtime();
+    static void resetCounters() { bytesSent_ = 0; commSeconds_ = 0; haloBytes_ = 0; haloSeconds_ = 0; haloWorkSeconds_ = 0; }
 
     //- While one lives, the bytes sent and the time it lives count as halo
     class haloScope
@@ -106,7 +111,7 @@ private:
     static bool parRun_;
     static int rank_, size_;
     static long long bytesSent_, haloBytes_;
-    static double commSeconds_, haloSeconds_;
+    static double commSeconds_, haloSeconds_, haloWorkSeconds_;
 };
 
 //- Append the bytes of trivially copyable values to a buffer, and read them back
