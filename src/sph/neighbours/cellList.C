@@ -158,7 +158,16 @@ std::size_t cellList::makeGhosts(particleFields& P)
     std::vector<std::vector<char>> send(parallel ? boxMin_.size() : 0);
     remoteSend_.assign(boxMin_.size(), {});
     std::vector<std::vector<Vec3>> remoteShift(boxMin_.size());
+    // a particle farther than the halo depth from every face of this rank's box is
+    // no one's ghost: its images and other ranks' boxes all lie beyond that depth
+    scalar inLo[3], inHi[3];
+    for (int d = 0; d < 3; ++d) { inLo[d] = boxMin_[me_][d] + pad; inHi[d] = boxMax_[me_][d] - pad; }
     for (std::size_t i = 0; i < nOwned_; ++i)
+    {
+        const scalar r[3] = {P.xp[i], P.yp[i], P.zp[i]};
+        bool interior = true;
+        for (int d = 0; d < dim_ && interior; ++d) interior = r[d] >= inLo[d] && r[d] < inHi[d];
+        if (interior) continue;
         for (const haloTarget& t : targets_)
         {
             const scalar gx = P.xp[i] + t.shift.x, gy = P.yp[i] + t.shift.y, gz = P.zp[i] + t.shift.z;
@@ -174,6 +183,7 @@ std::size_t cellList::makeGhosts(particleFields& P)
                 remoteShift[t.proc].push_back(t.shift);
             }
         }
+    }
     // a remote ghost's first record holds what the neighbour search reads: id, kind,
     // phase, patch and the (shifted) predicted position; every other field a pass
     // reads of a ghost comes with the update after the pass that computes it
