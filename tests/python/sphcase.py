@@ -35,11 +35,16 @@ def run(name: str, case: Path, *args, threads: int = 1, check: bool = True, time
     """Run an application on a case; with check, fail on non-zero exit, FOAM FATAL or no End."""
     proc = subprocess.run([str(app(name)), "-case", str(case), *args], capture_output=True, text=True,
                           env=env(threads), timeout=timeout)
+    return _logged(proc, name, case, name, check)
+
+
+def _logged(proc, name: str, case: Path, what: str, check: bool) -> str:
+    """Write log.<name> into the case; with check, fail on non-zero exit, FOAM FATAL or no End."""
     out = proc.stdout + proc.stderr
     (Path(case) / f"log.{name}").write_text(out)
     if check:
         tail = "\n".join(out.splitlines()[-40:])
-        assert proc.returncode == 0, f"{name} failed ({proc.returncode}) on {case}:\n{tail}"
+        assert proc.returncode == 0, f"{what} failed ({proc.returncode}) on {case}:\n{tail}"
         assert "FOAM FATAL" not in out, f"{name} reported a fatal error on {case}:\n{tail}"
         assert any(line.strip() == "End" for line in out.splitlines()), f"{name} did not reach End:\n{tail}"
     return out
@@ -52,6 +57,19 @@ def copy_case(src: Path, dst: Path) -> Path:
 
 def write(case: Path, rel: str, text: str) -> None:
     (Path(case) / rel).write_text(text)
+
+
+def dambreak_case(root: Path, mode_dir: str = "freeSurface") -> Path:
+    """A copy of a damBreak tutorial case in root/, with its shared geometry at a/10
+    (dx = 0.005715: a few hundred particles), beside it so the relative #includes hold."""
+    root.mkdir(parents=True)
+    shutil.copytree(TUTORIALS / "damBreak" / "common", root / "common")
+    case = copy_case(TUTORIALS / "damBreak" / mode_dir, root / mode_dir)
+    geo = (root / "common" / "damBreakGeometry").read_text()
+    assert "spacing         0.00142875;" in geo
+    (root / "common" / "damBreakGeometry").write_text(geo.replace("spacing         0.00142875;",
+                                                                  "spacing         0.005715;"))
+    return case
 
 
 MPIRUN_FLAGS = ["--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "--mca", "mpi_yield_when_idle", "1"]
@@ -69,11 +87,4 @@ def run_parallel(name: str, case: Path, np: int, *args, threads: int = 1, check:
     cmd = [mpirun, *MPIRUN_FLAGS, "-x", f"OMP_NUM_THREADS={threads}", "-np", str(np),
            str(app(name)), "-parallel", "-case", str(case), *args]
     proc = subprocess.run(cmd, capture_output=True, text=True, env=e, timeout=timeout)
-    out = proc.stdout + proc.stderr
-    (Path(case) / f"log.{name}").write_text(out)
-    if check:
-        tail = "\n".join(out.splitlines()[-40:])
-        assert proc.returncode == 0, f"{name} -parallel -np {np} failed ({proc.returncode}) on {case}:\n{tail}"
-        assert "FOAM FATAL" not in out, f"{name} reported a fatal error on {case}:\n{tail}"
-        assert any(line.strip() == "End" for line in out.splitlines()), f"{name} did not reach End:\n{tail}"
-    return out
+    return _logged(proc, name, case, f"{name} -parallel -np {np}", check)

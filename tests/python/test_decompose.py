@@ -13,17 +13,11 @@ import numpy as np
 import pytest
 
 from sph4foam.particles import read_particles, time_series
-from sphcase import TUTORIALS, copy_case, run, write
+from sphcase import dambreak_case, run, write
 
 
 def _dambreak(tmp_path):
-    root = tmp_path / "damBreak"
-    root.mkdir()
-    shutil.copytree(TUTORIALS / "damBreak" / "common", root / "common")
-    case = copy_case(TUTORIALS / "damBreak" / "freeSurface", root / "freeSurface")
-    geo = (root / "common" / "damBreakGeometry").read_text()
-    (root / "common" / "damBreakGeometry").write_text(geo.replace("spacing         0.00142875;",
-                                                                  "spacing         0.005715;"))
+    case = dambreak_case(tmp_path / "damBreak")
     write(case, "system/controlDict.quick", "endTime 0.02; writeInterval 0.01;\n")
     run("sphSetParticles", case)
     return case

@@ -23,7 +23,7 @@ import pytest
 
 from sph4foam.particles import time_series
 from sph4foam.sameState import differences, state_by_id
-from sphcase import TUTORIALS, copy_case, run, run_parallel, write
+from sphcase import TUTORIALS, copy_case, dambreak_case, run, run_parallel, write
 
 
 def assert_same(a_path, b_path):
@@ -42,13 +42,7 @@ def decompose_dict(case, n, method="simple", coeffs="", balance=""):
 
 
 def _dambreak(tmp_path, name, end=0.03):
-    root = tmp_path / name
-    root.mkdir()
-    shutil.copytree(TUTORIALS / "damBreak" / "common", root / "common")
-    case = copy_case(TUTORIALS / "damBreak" / "freeSurface", root / "freeSurface")
-    geo = (root / "common" / "damBreakGeometry").read_text()
-    (root / "common" / "damBreakGeometry").write_text(geo.replace("spacing         0.00142875;",
-                                                                  "spacing         0.005715;"))
+    case = dambreak_case(tmp_path / name)
     write(case, "system/controlDict.quick", f"endTime {end}; writeInterval 0.01;\n")
     run("sphSetParticles", case)
     return case
@@ -65,12 +59,30 @@ def _clone(case, name):
     return dst
 
 
+SLABS = {n: f"simpleCoeffs {{ n ({n} 1 1); delta 0.001; }}" for n in (2, 3)}
+
+
+def _serial_then_parallel(case, n, method, times):
+    """Set up and run the case serially (at least 100 steps), then a copy on n ranks
+    (method, and n slabs along x for simple); the written times equal bit for bit.
+    Returns the serial and the parallel log."""
+    run("sphSetParticles", case)
+    log = run("sphFoam", case)
+    assert steps(log) >= 100
+    par = _clone(case, f"np{n}")
+    decompose_dict(par, n, method, SLABS[n] if method == "simple" else "")
+    logp = run_parallel("sphFoam", par, n)
+    for t in times:
+        assert_same(case / t / "particles.hdf", par / t / "particles.hdf")
+    return log, logp
+
+
 def test_dambreak_serial_equals_np2_and_np3_with_load_balancing(tmp_path):
     serial = _dambreak(tmp_path, "serial")
     log = run("sphFoam", serial)
     assert steps(log) >= 100
     p2 = _clone(serial, "np2")
-    decompose_dict(p2, 2, "simple", "simpleCoeffs { n (2 1 1); delta 0.001; }")
+    decompose_dict(p2, 2, "simple", SLABS[2])
     log2 = run_parallel("sphFoam", p2, 2)
     assert "Ranks: 2" in log2 and "halo ghosts" in log2
     p3 = _clone(serial, "np3")
@@ -95,13 +107,8 @@ def test_multiphase_periodic_np2_along_the_period(tmp_path):
     case = copy_case(TUTORIALS / "poiseuille" / "channel", tmp_path / "serial" / "channel")
     write(case, "system/resolution", "spacing 1e-4;\n")
     write(case, "system/controlDict.quick", "endTime 0.08; writeInterval 0.04;\n")
-    run("sphSetParticles", case)
-    assert steps(run("sphFoam", case)) >= 100
-    par = _clone(case, "np2")
-    decompose_dict(par, 2, "simple", "simpleCoeffs { n (2 1 1); delta 0.001; }")
-    log = run_parallel("sphFoam", par, 2)
+    _, log = _serial_then_parallel(case, 2, "simple", ("0.08",))
     assert "halo ghosts" in log
-    assert_same(case / "0.08" / "particles.hdf", par / "0.08" / "particles.hdf")
 
 
 def test_surface_tension_np3(tmp_path):
@@ -109,13 +116,7 @@ def test_surface_tension_np3(tmp_path):
     case = copy_case(TUTORIALS / "squareDroplet" / "2D", tmp_path / "serial" / "N25")
     write(case, "system/resolution", "spacing 0.04;\n")
     write(case, "system/controlDict.quick", "endTime 0.06; writeInterval 0.03;\n")
-    run("sphSetParticles", case)
-    assert steps(run("sphFoam", case)) >= 100
-    par = _clone(case, "np3")
-    decompose_dict(par, 3, "simple", "simpleCoeffs { n (3 1 1); delta 0.001; }")
-    run_parallel("sphFoam", par, 3)
-    for t in ("0.03", "0.06"):
-        assert_same(case / t / "particles.hdf", par / t / "particles.hdf")
+    _serial_then_parallel(case, 3, "simple", ("0.03", "0.06"))
 
 
 def _channel(root):
@@ -142,7 +143,7 @@ def test_inlet_outlet_np3_mirror_points_across_ranks(tmp_path):
     log = run("sphFoam", case)
     assert steps(log) >= 100
     par = _clone(case, "np3")
-    decompose_dict(par, 3, "simple", "simpleCoeffs { n (3 1 1); delta 0.001; }")
+    decompose_dict(par, 3, "simple", SLABS[3])
     logp = run_parallel("sphFoam", par, 3)
     requests = [int(m) for m in re.findall(r"mirror requests (\d+) \(total\)", logp)]
     assert requests and requests[-1] > 0, "no mirror point was evaluated on another rank"
@@ -166,7 +167,7 @@ def test_restart_on_another_rank_count(tmp_path):
     run("sphFoam", serial)
     case = _clone(serial, "chain")
     write(case, "system/controlDict.quick", "endTime 0.01; writeInterval 0.01;\n")
-    decompose_dict(case, 2, "simple", "simpleCoeffs { n (2 1 1); delta 0.001; }")
+    decompose_dict(case, 2, "simple", SLABS[2])
     run_parallel("sphFoam", case, 2)
     write(case, "system/controlDict.quick", "endTime 0.02; writeInterval 0.01;\n")
     decompose_dict(case, 3, "rcb")
@@ -236,7 +237,7 @@ def test_killed_parallel_run_restarts_from_last_complete_time(tmp_path):
     write(serial, "system/controlDict.quick", "endTime 0.05; writeInterval 0.0025;\n")
     run("sphFoam", serial)
     case = _clone(serial, "killed")
-    decompose_dict(case, 2, "simple", "simpleCoeffs { n (2 1 1); delta 0.001; }")
+    decompose_dict(case, 2, "simple", SLABS[2])
     e = env(1, OMPI_MCA_btl_vader_single_copy_mechanism="none")
     proc = subprocess.Popen([shutil.which("mpirun"), *MPIRUN_FLAGS, "-x", "OMP_NUM_THREADS=1", "-np", "2",
                              str(app("sphFoam")), "-parallel", "-case", str(case)],
@@ -270,33 +271,15 @@ def test_3d_periodic_in_every_direction_np3_rcb(tmp_path):
     case = copy_case(TUTORIALS / "squareDroplet" / "3D", tmp_path / "serial" / "cube")
     write(case, "system/resolution", "spacing 0.0833333333333333;\n")     # 12 per side
     write(case, "system/controlDict.quick", "endTime 0.24; writeInterval 0.12;\n")
-    run("sphSetParticles", case)
-    assert steps(run("sphFoam", case)) >= 100
-    par = _clone(case, "np3")
-    decompose_dict(par, 3, "rcb")
-    log = run_parallel("sphFoam", par, 3)
+    _, log = _serial_then_parallel(case, 3, "rcb", ("0.12", "0.24"))
     assert "halo ghosts" in log
-    for t in ("0.12", "0.24"):
-        assert_same(case / t / "particles.hdf", par / t / "particles.hdf")
 
 
 def test_two_phase_dambreak_air_np2(tmp_path):
     """Water and air at density ratio 1000 (continuity density, delta-SPH), walls across the cut."""
-    root = tmp_path / "serial"
-    root.mkdir()
-    shutil.copytree(TUTORIALS / "damBreak" / "common", root / "common")
-    case = copy_case(TUTORIALS / "damBreak" / "twoPhase", root / "twoPhase")
-    geo = (root / "common" / "damBreakGeometry").read_text()
-    (root / "common" / "damBreakGeometry").write_text(geo.replace("spacing         0.00142875;",
-                                                                  "spacing         0.005715;"))
+    case = dambreak_case(tmp_path / "serial", "twoPhase")
     write(case, "system/controlDict.quick", "endTime 0.004; writeInterval 0.002;\n")
-    run("sphSetParticles", case)
-    assert steps(run("sphFoam", case)) >= 100
-    par = _clone(case, "np2")
-    decompose_dict(par, 2, "simple", "simpleCoeffs { n (2 1 1); delta 0.001; }")
-    run_parallel("sphFoam", par, 2)
-    for t in ("0.002", "0.004"):
-        assert_same(case / t / "particles.hdf", par / t / "particles.hdf")
+    _serial_then_parallel(case, 2, "simple", ("0.002", "0.004"))
 
 
 def test_model_options_across_ranks(tmp_path):
@@ -311,13 +294,7 @@ def test_model_options_across_ranks(tmp_path):
     chan = _channel(tmp_path / "serial")
     sch = (chan / "system/sphSchemes").read_text()
     (chan / "system/sphSchemes").write_text(sch + "\nparticleShifting { type Skillen; coefficient 2; maxShift 0.1; }\n")
-    for case, n, method in ((drop, 2, "rcb"), (chan, 3, "simple")):
-        run("sphSetParticles", case)
-        log = run("sphFoam", case)
-        assert steps(log) >= 100
-        assert ("Hu and Adams" in log and "blended" in log) if case is drop else ("shifting" in log.lower())
-        par = _clone(case, "np%d%s" % (n, case.name))
-        decompose_dict(par, n, method, "simpleCoeffs { n (3 1 1); delta 0.001; }" if method == "simple" else "")
-        run_parallel("sphFoam", par, n)
-        last = time_series(case)[-1][1].parent.name
-        assert_same(case / last / "particles.hdf", par / last / "particles.hdf")
+    log, _ = _serial_then_parallel(drop, 2, "rcb", ("0.06",))
+    assert "Hu and Adams" in log and "blended" in log
+    log, _ = _serial_then_parallel(chan, 3, "simple", ("0.06",))
+    assert "shifting" in log.lower()

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from sph4foam.particles import read_particles, time_series
-from sphcase import CASES, TUTORIALS, app, copy_case, env, run, write
+from sphcase import CASES, TUTORIALS, app, copy_case, dambreak_case, env, run, write
 
 
 def _arrays(path):
@@ -40,13 +40,7 @@ def _assert_bitwise(a_path, b_path):
 
 
 def _dambreak(tmp_path, mode_dir):
-    root = tmp_path / "damBreak"
-    root.mkdir()
-    shutil.copytree(TUTORIALS / "damBreak" / "common", root / "common")
-    case = copy_case(TUTORIALS / "damBreak" / mode_dir, root / mode_dir)
-    geo = (root / "common" / "damBreakGeometry").read_text()
-    (root / "common" / "damBreakGeometry").write_text(geo.replace("spacing         0.00142875;",
-                                                                  "spacing         0.005715;"))
+    case = dambreak_case(tmp_path / "damBreak", mode_dir)
     write(case, "system/controlDict.quick", "endTime 0.03; writeInterval 0.01;\n")
     return case
 

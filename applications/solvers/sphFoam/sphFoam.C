@@ -136,34 +136,58 @@ parallelSetup readParallelSetup(const fs::path& caseDir, const sphModel& model)
     return ps;
 }
 
-//- The particles of a whole start file, read in one slice per rank, sent to the
-//  ranks that own them. The decomposition is computed by every rank alike from the
-//  gathered positions (28 bytes per particle; the records themselves are never
-//  held by one rank); the boxes of every rank
-void distribute(parallelSetup& ps, particleFields& P, std::vector<Vec3>& boxMin, std::vector<Vec3>& boxMax)
+//- The cuts of a parallel decomposition, computed by every rank alike from all
+//  ranks' positions and weights (32 bytes per particle; the records themselves are
+//  never held by one rank): the boxes of every rank, the new rank of each of this
+//  rank's particles, and each rank's weight after the cut
+struct gatheredCut
+{
+    std::vector<int> proc;
+    std::vector<scalar> rankWeight;
+    std::vector<Vec3> boxMin, boxMax;
+};
+
+gatheredCut cutGathered(decomposition& dec, const particleFields& P, const std::vector<scalar>& weight)
 {
     std::vector<char> buf;
     for (std::size_t i = 0; i < P.nOwned; ++i)
     {
-        putBytes(buf, P.x[i]); putBytes(buf, P.y[i]); putBytes(buf, P.z[i]); putBytes(buf, P.kind[i]);
+        putBytes(buf, P.x[i]); putBytes(buf, P.y[i]); putBytes(buf, P.z[i]); putBytes(buf, weight[i]);
     }
     std::vector<long long> counts;
     const std::vector<char> g = Pstream::allGatherBytes(buf, &counts);
-    const std::size_t rec = 3*sizeof(scalar) + sizeof(std::int32_t), nAll = g.size()/rec;
-    particleFields where;                   // positions and kinds only: what decompose reads
-    where.x.resize(nAll); where.y.resize(nAll); where.z.resize(nAll); where.kind.resize(nAll);
+    const std::size_t rec = 4*sizeof(scalar), nAll = g.size()/rec;
+    particleFields where;                   // positions only: what decompose reads, given weights
+    where.x.resize(nAll); where.y.resize(nAll); where.z.resize(nAll);
+    std::vector<scalar> wAll(nAll);
     const char* q = g.data();
     for (std::size_t i = 0; i < nAll; ++i)
     {
         where.x[i] = getBytes<scalar>(q); where.y[i] = getBytes<scalar>(q); where.z[i] = getBytes<scalar>(q);
-        where.kind[i] = getBytes<std::int32_t>(q);
+        wAll[i] = getBytes<scalar>(q);
     }
     where.nOwned = nAll;
-    const std::vector<int> proc = ps.dec.decompose(where);
-    std::size_t off = 0;
+    const std::vector<int> proc = dec.decompose(where, &wAll);
+    gatheredCut cut;
+    cut.rankWeight.assign(Pstream::nProcs(), 0);
+    for (std::size_t i = 0; i < nAll; ++i) cut.rankWeight[proc[i]] += wAll[i];
+    std::size_t off = 0;                    // this rank's slice of the gather
     for (int r = 0; r < Pstream::myProcNo(); ++r) off += std::size_t(counts[r])/rec;
+    cut.proc.assign(proc.begin() + off, proc.begin() + off + P.nOwned);
+    for (const auto& b : dec.boxes()) { cut.boxMin.push_back(b.min); cut.boxMax.push_back(b.max); }
+    return cut;
+}
+
+//- The particles of a whole start file, read in one slice per rank, sent to the
+//  ranks that own them by the decomposeParDict's cut (fluid and buffers weigh 1,
+//  walls 1/4); the boxes of every rank
+void distribute(parallelSetup& ps, particleFields& P, std::vector<Vec3>& boxMin, std::vector<Vec3>& boxMax)
+{
+    std::vector<scalar> weight(P.nOwned);
+    for (std::size_t i = 0; i < P.nOwned; ++i) weight[i] = decomposition::weight(P.kind[i]);
+    const gatheredCut cut = cutGathered(ps.dec, P, weight);
     std::vector<std::vector<std::uint32_t>> to(Pstream::nProcs());
-    for (std::size_t i = 0; i < P.nOwned; ++i) to[proc[off + i]].push_back(std::uint32_t(i));
+    for (std::size_t i = 0; i < P.nOwned; ++i) to[cut.proc[i]].push_back(std::uint32_t(i));
     std::vector<std::vector<char>> send(Pstream::nProcs());
     for (int r = 0; r < Pstream::nProcs(); ++r) P.pack(to[r], {}, send[r]);
     const auto recv = Pstream::allToAllBytes(send);
@@ -171,8 +195,8 @@ void distribute(parallelSetup& ps, particleFields& P, std::vector<Vec3>& boxMin,
     for (const auto& b : recv) mine.unpackAppend(b);
     P = std::move(mine);
     P.nOwned = P.size();
-    boxMin.clear(); boxMax.clear();
-    for (const auto& b : ps.dec.boxes()) { boxMin.push_back(b.min); boxMax.push_back(b.max); }
+    boxMin = cut.boxMin;
+    boxMax = cut.boxMax;
 }
 
 //- This rank's work: the sum of its particles' cost weights (sphSolver::costWeights,
@@ -367,39 +391,17 @@ int main(int argc, char** argv)
                 if (imbalance > ps.balance.maxImbalance)
                 {
                     const double t0 = clockSeconds();
-                    // every rank decomposes the gathered positions alike (cuts between
-                    // distinct coordinates: a particle's rank follows from its position)
-                    std::vector<char> buf;
-                    for (std::size_t i = 0; i < P.nOwned; ++i)
-                    {
-                        putBytes(buf, P.x[i]); putBytes(buf, P.y[i]); putBytes(buf, P.z[i]);
-                        putBytes(buf, cost[i]);
-                    }
-                    std::vector<long long> counts;
-                    const std::vector<char> g = Pstream::allGatherBytes(buf, &counts);
-                    const std::size_t rec = 4*sizeof(scalar), nAll = g.size()/rec;
-                    particleFields where;               // positions only: what decompose reads with weights
-                    where.x.resize(nAll); where.y.resize(nAll); where.z.resize(nAll);
-                    std::vector<scalar> wAll(nAll);
-                    const char* q = g.data();
-                    for (std::size_t i = 0; i < nAll; ++i)
-                    {
-                        where.x[i] = getBytes<scalar>(q); where.y[i] = getBytes<scalar>(q); where.z[i] = getBytes<scalar>(q);
-                        wAll[i] = getBytes<scalar>(q);
-                    }
-                    where.nOwned = nAll;
-                    const std::vector<int> proc = ps.dec.decompose(where, &wAll);
-                    std::vector<scalar> wNew(Pstream::nProcs(), 0);
-                    for (std::size_t i = 0; i < nAll; ++i) wNew[proc[i]] += wAll[i];
-                    const scalar after = *std::max_element(wNew.begin(), wNew.end())*Pstream::nProcs()/std::max(wSum, 1e-300);
-                    // particles that change rank (those of this rank: its slice of the gather)
-                    std::size_t off = 0;
-                    for (int r = 0; r < Pstream::myProcNo(); ++r) off += std::size_t(counts[r])/rec;
+                    // every rank cuts the gathered positions alike (cuts between
+                    // distinct coordinates: a particle's rank follows from its position);
+                    // the particles migrate at the next evaluation
+                    const gatheredCut cut = cutGathered(ps.dec, P, cost);
+                    const scalar after = *std::max_element(cut.rankWeight.begin(), cut.rankWeight.end())
+                                       *Pstream::nProcs()/std::max(wSum, 1e-300);
                     long long moved = 0;
-                    for (std::size_t i = 0; i < P.nOwned; ++i) moved += proc[off + i] != Pstream::myProcNo();
+                    for (int r : cut.proc) moved += r != Pstream::myProcNo();
                     moved = Pstream::reduceSum(moved);
-                    boxMin.clear(); boxMax.clear();
-                    for (const auto& b : ps.dec.boxes()) { boxMin.push_back(b.min); boxMax.push_back(b.max); }
+                    boxMin = cut.boxMin;
+                    boxMax = cut.boxMax;
                     solver.setDecomposition(boxMin, boxMax);
                     ++nBalances;
                     std::cout << "Load balancing at step " << rt.timeIndex() << ": imbalance " << imbalance << " > "

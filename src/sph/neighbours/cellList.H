@@ -108,8 +108,6 @@ public:
     const std::vector<std::uint32_t>& ghostSource() const { return ghostSource_; }
     //- Ghosts received from other ranks (they follow the local images)
     std::size_t nRemoteGhosts() const { return nRemoteGhosts_; }
-    //- Bytes this rank sent in halo updates since the last call (benchmark)
-    const std::vector<int>& neighbourRanks() const { return remoteProcs_; }
 
     //- The rows of cells of the +-cellsPerSupport stencil around the cell of
     //  (x, y, z), in row order: the range [b0, b1) of the cell index (owned and

@@ -167,33 +167,6 @@ std::vector<char> Pstream::allGatherBytes(const std::vector<char>& mine, std::ve
     return all;
 }
 
-std::vector<char> Pstream::gatherBytes(const std::vector<char>& mine, std::vector<long long>* counts)
-{
-    if (!parRun_)
-    {
-        if (counts) counts->assign(1, (long long)mine.size());
-        return mine;
-    }
-    commTimer t(commSeconds_);
-    long long n = (long long)mine.size();
-    std::vector<long long> c(size_);
-    MPI_Gather(&n, 1, MPI_LONG_LONG, c.data(), 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
-    std::vector<int> ci(size_), di(size_);
-    long long total = 0;
-    if (rank_ == 0)
-        for (int r = 0; r < size_; ++r)
-        {
-            if (total + c[r] > (long long)(2147483647))
-                fatalError("a gather exceeds 2 GiB (MPI int counts)", "Pstream::gatherBytes");
-            ci[r] = int(c[r]); di[r] = int(total); total += c[r];
-        }
-    std::vector<char> all(rank_ == 0 ? total : 0);
-    MPI_Gatherv(mine.data(), int(n), MPI_BYTE, all.data(), ci.data(), di.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
-    if (rank_ != 0) bytesSent_ += n;
-    if (counts) *counts = c;
-    return all;
-}
-
 std::vector<std::vector<char>> Pstream::allToAllBytes(const std::vector<std::vector<char>>& send)
 {
     if (!parRun_) return {send.at(0)};

@@ -56,8 +56,6 @@ public:
 
     //- Every rank's bytes, concatenated in rank order; counts[r] bytes of rank r
     static std::vector<char> allGatherBytes(const std::vector<char>& mine, std::vector<long long>* counts = nullptr);
-    //- The master receives every rank's bytes in rank order (others get nothing)
-    static std::vector<char> gatherBytes(const std::vector<char>& mine, std::vector<long long>* counts = nullptr);
     //- send[q] goes to rank q; returns what each rank sent to this one
     static std::vector<std::vector<char>> allToAllBytes(const std::vector<std::vector<char>>& send);
     //- Point to point with known sizes: send[k] to procs[k], recv[k] (pre-sized) from procs[k]

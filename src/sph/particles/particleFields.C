@@ -77,14 +77,9 @@ void particleFields::append(particleFields& other)
         mineS[f].data->insert(mineS[f].data->end(), theirsS[f].data->begin(), theirsS[f].data->end());
 }
 
-std::size_t particleFields::recordBytes()
-{
-    return sizeof(label) + intFields().size()*sizeof(std::int32_t) + scalarFields().size()*sizeof(scalar);
-}
-
 void particleFields::pack(const std::vector<std::uint32_t>& idx, const std::vector<Vec3>& shift, std::vector<char>& buf)
 {
-    const std::size_t rb = recordBytes(), o = buf.size();
+    const std::size_t rb = bytesPerParticle(), o = buf.size();
     buf.resize(o + idx.size()*rb);
     const auto ints = intFields();
     const auto scalars = scalarFields();
@@ -112,7 +107,7 @@ void particleFields::pack(const std::vector<std::uint32_t>& idx, const std::vect
 
 std::size_t particleFields::unpackAppend(const std::vector<char>& buf)
 {
-    const std::size_t rb = recordBytes(), n = buf.size()/rb, n0 = size();
+    const std::size_t rb = bytesPerParticle(), n = buf.size()/rb, n0 = size();
     resize(n0 + n);
     auto ints = intFields();
     auto scalars = scalarFields();

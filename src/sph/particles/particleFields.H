@@ -85,8 +85,8 @@ public:
     //  periodic image; shift empty: none); unpackAppend appends the records of
     //  buf (from any rank) as new particles
     void pack(const std::vector<std::uint32_t>& idx, const std::vector<Vec3>& shift, std::vector<char>& buf);
+    //  (a record is bytesPerParticle() long)
     std::size_t unpackAppend(const std::vector<char>& buf);
-    std::size_t recordBytes();
 };
 
 } // namespace sph

@@ -113,13 +113,18 @@ void sphSolver::setDecomposition(const std::vector<Vec3>& boxMin, const std::vec
     cells_.setDecomposition(boxMin, boxMax, Pstream::myProcNo());
 }
 
-void sphSolver::orderedSum(std::vector<keyedTerm>& terms, std::vector<scalar>& sums)
+std::vector<sphSolver::keyedTerm> sphSolver::gatherInOrder(const std::vector<keyedTerm>& terms)
 {
     std::vector<keyedTerm> all = Pstream::allGather(terms);
     std::sort(all.begin(), all.end(), [](const keyedTerm& a, const keyedTerm& b)
     { return a.id != b.id ? a.id < b.id : (a.type != b.type ? a.type < b.type : a.bin < b.bin); });
-    for (const keyedTerm& t : all) sums.at(std::size_t(t.bin)) += t.v;
-    terms.swap(all);
+    return all;
+}
+
+void sphSolver::orderedSum(std::vector<keyedTerm>& terms, std::vector<scalar>& sums)
+{
+    terms = gatherInOrder(terms);
+    for (const keyedTerm& t : terms) sums.at(std::size_t(t.bin)) += t.v;
 }
 
 scalar sphSolver::inletFactor(const openBoundaryPatch& ob, scalar t) const
@@ -724,8 +729,7 @@ void sphSolver::bufferPass(const boundKernel<K, D>& kern)
             nRequests += label(requested[q].size());
         }
     }
-    stats_.nMirrorRequests = label(Pstream::reduceSum((long long)nRequests));
-    stats_.nMirrorRequestsTotal += stats_.nMirrorRequests;
+    mirrorRequests_ += nRequests;          // summed over the ranks with the statistics
 
     #pragma omp parallel for schedule(dynamic, 64)
     for (std::size_t b = 0; b < n; ++b)
@@ -988,13 +992,16 @@ void sphSolver::afterStep()
         P_.permute(keep);
         P_.resize(keep.size());
         P_.nOwned = keep.size();
-        std::vector<scalar> c(keep.size());
-        for (std::size_t k = 0; k < keep.size(); ++k) c[k] = cost_[keep[k]];
-        cost_.swap(c);
-        // the stranded flags of the last force pass follow their particles (statistics)
-        std::vector<std::uint8_t> st(keep.size(), 0);
-        for (std::size_t k = 0; k < keep.size(); ++k) st[k] = keep[k] < stranded_.size() ? stranded_[keep[k]] : 0;
-        stranded_.swap(st);
+        // per-particle results of the last evaluation follow their particles:
+        // the cost weights (load balance) and the stranded flags (statistics)
+        auto follow = [&](auto& v)
+        {
+            std::remove_reference_t<decltype(v)> kept(keep.size());
+            for (std::size_t k = 0; k < keep.size(); ++k) if (keep[k] < v.size()) kept[k] = v[keep[k]];
+            v.swap(kept);
+        };
+        follow(cost_);
+        follow(stranded_);
     }
 }
 
@@ -1069,22 +1076,17 @@ void sphSolver::openBoundaryEvents(std::vector<std::uint8_t>& remove, std::vecto
     for (std::uint32_t i : crossed)
         events.push_back({P_.id[i], std::int32_t((P_.patch[i] - nW)*nPh) + P_.phase[i], evIn, P_.m[i]});
     // every rank's events, in (id, event) order
-    const std::vector<keyedTerm> all = Pstream::allGather(events);
-    std::vector<const keyedTerm*> order(all.size());
-    for (std::size_t k = 0; k < all.size(); ++k) order[k] = &all[k];
-    std::sort(order.begin(), order.end(), [](const keyedTerm* a, const keyedTerm* b)
-    { return a->id != b->id ? a->id < b->id : a->type < b->type; });
     std::vector<std::pair<std::int32_t, label>> crossings;   // (patch, id) of all ranks
-    for (const keyedTerm* e : order)
+    for (const keyedTerm& e : gatherInOrder(events))
     {
-        const std::size_t o = std::size_t(e->bin)/nPh, ph = std::size_t(e->bin)%nPh;
-        if (e->type == evLost) counters_.lost[std::size_t(e->bin)] += e->v;
-        else if (e->type == evToOutlet) counters_.toOutlet[o][ph] += e->v;
-        else if (e->type == evOut) counters_.out[o][ph] += e->v;
+        const std::size_t o = std::size_t(e.bin)/nPh, ph = std::size_t(e.bin)%nPh;
+        if (e.type == evLost) counters_.lost[std::size_t(e.bin)] += e.v;
+        else if (e.type == evToOutlet) counters_.toOutlet[o][ph] += e.v;
+        else if (e.type == evOut) counters_.out[o][ph] += e.v;
         else
         {
-            counters_.in[o][ph] += e->v;
-            crossings.push_back({std::int32_t(o), e->id});
+            counters_.in[o][ph] += e.v;
+            crossings.push_back({std::int32_t(o), e.id});
         }
     }
     std::sort(crossings.begin(), crossings.end());
@@ -1136,9 +1138,11 @@ void sphSolver::computeStatistics()
         maxR = std::max(maxR, rr);
     }
     const std::size_t nPh = model_.phases.size();
-    std::vector<long long> cnt(7 + 2*nPh, 0);
+    std::vector<long long> cnt(9 + 2*nPh, 0);
     cnt[0] = nF; cnt[1] = nW; cnt[2] = nBad; cnt[3] = nIn; cnt[4] = nOut;
-    cnt[5] = stats_.nGhost; cnt[6] = (long long)stats_.nPairs;
+    cnt[5] = stats_.nGhost; cnt[6] = (long long)stats_.nPairs; cnt[7 + 2*nPh] = stats_.nRemoteGhosts;
+    cnt[8 + 2*nPh] = mirrorRequests_;
+    mirrorRequests_ = 0;
     for (std::size_t i = 0; i < n; ++i)
     {
         if (P_.kind[i] != fluidKind) continue;
@@ -1156,7 +1160,8 @@ void sphSolver::computeStatistics()
     stats_.nFluid = nF; stats_.nWall = label(cnt[1]); stats_.nNonFinite = label(cnt[2]);
     stats_.nInletBuffer = label(cnt[3]); stats_.nOutletBuffer = label(cnt[4]);
     stats_.nGhost = label(cnt[5]); stats_.nPairs = std::size_t(cnt[6]);
-    stats_.nRemoteGhosts = label(Pstream::reduceSum((long long)stats_.nRemoteGhosts));
+    stats_.nRemoteGhosts = label(cnt[7 + 2*nPh]);
+    stats_.nMirrorRequestsTotal += label(cnt[8 + 2*nPh]);
     stats_.nStranded.assign(nPh, 0);
     stats_.nOfPhase.assign(nPh, 0);
     for (std::size_t k = 0; k < nPh; ++k)

@@ -58,7 +58,7 @@ struct stepStatistics
     std::vector<label> nStranded, nOfPhase;
     // parallel runs: ghosts from other ranks, and mirror points of this rank's
     // buffers evaluated by another rank (totals over the ranks)
-    label nRemoteGhosts = 0, nMirrorRequests = 0, nMirrorRequestsTotal = 0;
+    label nRemoteGhosts = 0, nMirrorRequestsTotal = 0;
 };
 
 //- Mass through the open boundaries, cumulative since the solver was created:
@@ -205,6 +205,8 @@ private:
     struct keyedTerm { label id; std::int32_t bin, type; double v; };
     enum : std::int32_t { evLost = 0, evToOutlet = 1, evOut = 2, evIn = 3 };
     static void orderedSum(std::vector<keyedTerm>& terms, std::vector<scalar>& sums);
+    //- Every rank's terms, sorted by (id, type, bin): the order orderedSum adds in
+    static std::vector<keyedTerm> gatherInOrder(const std::vector<keyedTerm>& terms);
     //- The mirror-point sums at xm (openBoundary::mirrorSums), extrapolated by d
     template<class K, int D>
     bool mirrorValues(const boundKernel<K, D>& kern, const Vec3& xm, const scalar (&d)[3], int nf,
@@ -213,6 +215,7 @@ private:
     std::vector<scalar> cost_;
     std::vector<std::size_t> sourceOf_;     // the inlet crossing each new particle of afterStep copies
     void measureCost();
+    long long mirrorRequests_ = 0;          // this rank's, since the last statistics
 };
 
 } // namespace sph
