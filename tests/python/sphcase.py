@@ -60,14 +60,13 @@ def write(case: Path, rel: str, text: str) -> None:
 
 
 def dambreak_case(root: Path, mode_dir: str = "freeSurface") -> Path:
-    """A copy of a damBreak tutorial case in root/, with its shared geometry at a/10
-    (dx = 0.005715: a few hundred particles), beside it so the relative #includes hold."""
+    """A copy of a damBreak tutorial case in root/<mode_dir>, with its geometry
+    (system/damBreakGeometry) at a/10 (dx = 0.005715: a few hundred particles)."""
     root.mkdir(parents=True)
-    shutil.copytree(TUTORIALS / "damBreak" / "common", root / "common")
     case = copy_case(TUTORIALS / "damBreak" / mode_dir, root / mode_dir)
-    geo = (root / "common" / "damBreakGeometry").read_text()
+    geo = (case / "system" / "damBreakGeometry").read_text()
     assert "spacing         0.00142875;" in geo
-    (root / "common" / "damBreakGeometry").write_text(geo.replace("spacing         0.00142875;",
+    (case / "system" / "damBreakGeometry").write_text(geo.replace("spacing         0.00142875;",
                                                                   "spacing         0.005715;"))
     return case
 

@@ -82,8 +82,6 @@ def test_shifting_reorders_a_jittered_lattice(tmp_path):
 
 def test_shifting_refused_with_free_surface(tmp_path):
     case = copy_case(TUTORIALS / "damBreak" / "freeSurface", tmp_path / "damBreak" / "freeSurface")
-    import shutil
-    shutil.copytree(TUTORIALS / "damBreak" / "common", tmp_path / "damBreak" / "common")
     s = (case / "system/sphSchemes").read_text()
     (case / "system/sphSchemes").write_text(s + "\nparticleShifting { type Skillen; }\n")
     out = run("sphSetParticles", case, check=False)
