@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -42,21 +43,34 @@ class Result:
             "\n".join(self.out.splitlines()[-n:])
 
 
+INDEX_SUFFIXES = (".series", ".pvd")   # time-series indices: they grow with every write
+
+
+def _indexed_files(path: Path) -> set[str]:
+    """The files a .series or .pvd index lists."""
+    return set(re.findall(r'(?:"name"\s*:\s*"|file=")([^"]+)"', path.read_text(errors="replace")))
+
+
 def snapshot(root: Path, skip: Iterable[str] = ("log.",)) -> dict[str, str]:
-    """sha256 of every file below root (log.* left out: a new run writes its own log)."""
+    """sha256 of every file below root (log.* left out: a new run writes its own log);
+    for a time-series index, the files it lists."""
     skip = tuple(skip)
     found = {}
     for p in sorted(Path(root).rglob("*")):
         if p.is_file() and not p.name.startswith(skip):
-            found[str(p.relative_to(root))] = hashlib.sha256(p.read_bytes()).hexdigest()
+            key = str(p.relative_to(root))
+            found[key] = (sorted(_indexed_files(p)) if p.name.endswith(INDEX_SUFFIXES)
+                          else hashlib.sha256(p.read_bytes()).hexdigest())
     return found
 
 
-def assert_unchanged(root: Path, before: dict[str, str]) -> None:
-    """Every file of the snapshot is still there, byte for byte (new files may appear)."""
+def assert_unchanged(root: Path, before: dict) -> None:
+    """Every file of the snapshot is still there, byte for byte (new files may appear);
+    an index may list more times than before, never fewer."""
     after = snapshot(root)
     lost = sorted(set(before) - set(after))
-    changed = sorted(k for k in before if k in after and after[k] != before[k])
+    changed = sorted(k for k in before if k in after and after[k] != before[k]
+                     and not (k.endswith(INDEX_SUFFIXES) and set(before[k]) <= set(after[k])))
     assert not lost and not changed, f"files written before were lost {lost} or changed {changed}"
 
 

@@ -19,6 +19,8 @@ def test_next_id_survives_deletion_and_restart(tmp_path):
     g = (case / "constant" / "g").read_text().replace("(0 -9.81 0)", "(0 9.81 0)")
     write(case, "constant/g", g)
     write(case, "system/controlDict.test", "endTime 0.16; writeInterval 0.04;\n")
+    # an open scene: particles leaving the domain are removed, not a fault
+    write(case, "system/sphSchemes.test", "blowUp { leavingDomain remove; }\n")
     run("sphSetParticles", case)
     p0 = read_particles(case / "0" / "particles.hdf")
     n0 = p0["n_points"]

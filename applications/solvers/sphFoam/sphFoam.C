@@ -369,7 +369,11 @@ int main(int argc, char** argv)
                 fatalError(msg() << "Fixed deltaT " << dt << " exceeds the stable time step " << dtStable
                            << " (limited by " << limiter << "): the run would blow up. Set adjustTimeStep yes "
                            "or deltaT <= " << dtStable << " in system/controlDict", "sphFoam");
-            if (steps == 0) dtReference = dtStable;
+            if (steps == 0)
+            {
+                dtReference = dtStable;
+                rt.checkWriteInterval(dtStable);
+            }
             solver.step(dt);
             rt.advance(dt);
             solver.setTime(rt.value());
@@ -425,6 +429,15 @@ int main(int argc, char** argv)
                           << "  pairs " << s.nPairs << "\n"
                           << "max|U| = " << s.maxU << "  max|a| = " << s.maxA << "  rho/rho0 in ["
                           << s.minRho << ", " << s.maxRho << "]  kinetic energy " << s.kineticEnergy << "\n";
+                if (s.maxUOfPhase.size() > 1)
+                {
+                    // the light phase's spurious velocities, bounded by blowUp.maxMach
+                    std::cout << "max|U| per phase:";
+                    for (std::size_t k = 0; k < s.maxUOfPhase.size(); ++k)
+                        std::cout << " " << model.phases[k].name << " " << s.maxUOfPhase[k] << " (Mach "
+                                  << s.maxUOfPhase[k]/model.phases[k].eos.c << ")";
+                    std::cout << "\n";
+                }
                 if (s.nStranded.size() > 1)
                 {
                     label total = 0;

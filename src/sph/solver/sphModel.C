@@ -38,6 +38,15 @@ phaseModel readPhase(const dictionary& d, const word& name)
     positive("c", ph.eos.c, false);
     positive("gamma", ph.eos.gamma, false);
     positive("nu", ph.nu, true);
+    // the EoS stiffness rho0 c^2/gamma must be a usable double: c 1e300 overflows it to
+    // inf (every pressure NaN), c 1e-300 underflows it to 0 (no pressure: the fluid falls
+    // through the walls)
+    const scalar B = ph.eos.rho0*ph.eos.c*ph.eos.c/ph.eos.gamma;
+    if (!std::isfinite(B) || B < 1e-200 || B > 1e200)
+        fatalIOError(msg() << "Impossible value " << ph.eos.c << " for 'c' of phase " << name << ": the stiffness "
+                     "rho0 c^2/gamma = " << B << " is outside the range a run can compute with. A weakly "
+                     "compressible phase has c about 10 times its largest flow speed (e.g. c 20 for water "
+                     "falling 0.1 m)", d.location("c"), d.scopedKey("c"));
     return ph;
 }
 
@@ -165,9 +174,12 @@ sphModel sphModel::read(const fs::path& caseDir)
             fatalIOError("particleShifting needs coefficient > 0 and 0 < maxShift <= 0.5 (a fraction of dx per step)",
                          ps->location(), ps->scope());
     }
+    word leavingDomain;     // the default follows from the open boundaries, read last
     if (const dictionary* bu = schemes.findDict("blowUp"))
     {
-        bu->checkKeys({"maxMach", "deltaTCollapse", "maxStrandedFraction"});
+        bu->checkKeys({"maxMach", "deltaTCollapse", "maxStrandedFraction", "leavingDomain"});
+        if (bu->found("leavingDomain"))
+            leavingDomain = bu->getWord("leavingDomain", {"stop", "remove"}, "stop");
         model.blowUp.maxMach = bu->getOrDefault<scalar>("maxMach", model.blowUp.maxMach);
         model.blowUp.deltaTCollapse = bu->getOrDefault<scalar>("deltaTCollapse", model.blowUp.deltaTCollapse);
         model.blowUp.maxStrandedFraction =
@@ -263,6 +275,9 @@ sphModel sphModel::read(const fs::path& caseDir)
     if (model.clearyCoefficient == "lattice")
         model.clearyK = -2/latticeShearMoment(model.kernel, model.dim, model.hByDx, 0.1);
     model.openBoundaries = readOpenBoundaries(setup, model, caseDir);
+    bool hasOutlet = false;
+    for (const auto& ob : model.openBoundaries) hasOutlet = hasOutlet || !ob.isInlet();
+    model.blowUp.removeLeaving = leavingDomain.empty() ? hasOutlet : leavingDomain == "remove";
     return model;
 }
 
@@ -337,7 +352,8 @@ void sphModel::report(std::ostream& os) const
        << "    time step         C1 " << this->dt.C1 << "  C2 " << this->dt.C2 << "  C3 " << this->dt.C3
        << "  C4 " << this->dt.C4 << "  maxDeltaT " << this->dt.maxDeltaT << "\n"
        << "    blow-up checks    Mach > " << blowUp.maxMach << ", time step below " << blowUp.deltaTCollapse
-       << " x its first value, NaN"
+       << " x its first value, NaN, " << (blowUp.removeLeaving ? "particles leaving the domain removed (leavingDomain remove)"
+                                                               : "a particle leaving the domain (leavingDomain stop)")
        << (phases.size() > 1 ? ", more than " + std::to_string(blowUp.maxStrandedFraction) + " of a phase stranded in another"
                              : std::string()) << "\n"
        << "    particle shifting " << (shifting.on ? "Skillen (dr = -" + std::to_string(shifting.coefficient)

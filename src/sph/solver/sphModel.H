@@ -87,7 +87,10 @@ Description
         hByDx       1;              // h / dx
         timeIntegration predictorCorrector;
         timeStep { C1 0.5; C2 0.06; C3 0.25; C4 0.5; maxDeltaT 1; }
-        blowUp   { maxMach 1; deltaTCollapse 1e-3; maxStrandedFraction 0.02; }   // the run stops with a message
+        blowUp   { maxMach 1; deltaTCollapse 1e-3; maxStrandedFraction 0.02;   // the run stops with a message
+                   leavingDomain stop; }   // stop | remove: a fluid particle leaving the domain box
+                                           // other than through an open boundary (default: remove
+                                           // when the case has an outlet, otherwise stop)
 
       C2 and C3 multiply min(h, dx)^2 and min(h, dx)^1.5 (the paper has h = dx): the
       fastest modes of the discrete viscous and capillary operators are set by the
@@ -162,6 +165,11 @@ struct blowUpControls
     //- stop when more than this fraction of a phase's particles is stranded in
     //  another phase (no fluid neighbour of its own phase within the support)
     scalar maxStrandedFraction = 0.02;
+    //- a fluid particle that leaves the domain box other than through an open
+    //  boundary: stop (the default of a closed case: it went through a wall or the
+    //  run is blowing up) or remove (count it as lost; the default when the case
+    //  has an outlet): blowUp { leavingDomain stop|remove; }
+    bool removeLeaving = false;
 };
 
 //- Particle shifting (system/sphSchemes, particleShifting { type Skillen; coefficient 2;

@@ -182,18 +182,21 @@ scalar sphSolver::stableDeltaT(std::string& limiter) const
 {
     const std::size_t n = P_.nOwned;
     scalar maxUc = 0, maxA = 0, maxNu = 0;
-    #pragma omp parallel for reduction(max : maxUc, maxA) schedule(static)
+    long long nBad = 0;     // std::max drops a NaN: non-finite states are counted apart
+    #pragma omp parallel for reduction(max : maxUc, maxA) reduction(+ : nBad) schedule(static)
     for (std::size_t i = 0; i < n; ++i)
     {
         if (P_.kind[i] == wallKind) continue;
         const scalar u = std::sqrt(P_.ux[i]*P_.ux[i] + P_.uy[i]*P_.uy[i] + P_.uz[i]*P_.uz[i]);
+        const scalar a = std::sqrt(P_.ax[i]*P_.ax[i] + P_.ay[i]*P_.ay[i] + P_.az[i]*P_.az[i]);
+        if (!std::isfinite(u + a)) { ++nBad; continue; }
         maxUc = std::max(maxUc, u + cOf_[P_.phase[i]]);
-        maxA = std::max(maxA, std::sqrt(P_.ax[i]*P_.ax[i] + P_.ay[i]*P_.ay[i] + P_.az[i]*P_.az[i]));
+        maxA = std::max(maxA, a);
     }
     if (model_.viscosity) for (scalar nu : nuOf_) maxNu = std::max(maxNu, nu);
     {
         // a non-finite value on any rank must reach every rank (NaN is not ordered in max)
-        std::vector<double> m{maxUc, maxA, std::isfinite(maxUc) && std::isfinite(maxA) ? 0.0 : 1.0};
+        std::vector<double> m{maxUc, maxA, nBad == 0 && std::isfinite(maxUc) && std::isfinite(maxA) ? 0.0 : 1.0};
         Pstream::reduceMax(m);
         maxUc = m[0]; maxA = m[1];
         if (m[2] > 0) maxUc = std::numeric_limits<scalar>::infinity();
@@ -929,14 +932,19 @@ void sphSolver::afterStep()
     const domainBox& box = model_.domain;
     const int dim = model_.dim;
     std::vector<std::uint8_t> remove(n, 0);
-    label nRemove = 0, nInside = 0, nThrough = 0;
+    label nRemove = 0, nInside = 0, nThrough = 0, nLeft = 0;
     std::vector<keyedTerm> events;          // mass-counter increments, applied in id order
+    stepStatistics::leaver first;           // the lowest id that left, while leavingDomain is stop
     sourceOf_.clear();
     for (std::size_t i = 0; i < n; ++i)
     {
         // fluid and outlet buffers move freely; inlet buffers are prescribed
         if (P_.kind[i] != fluidKind && P_.kind[i] != outletKind) continue;
+        // a non-finite state is a blow-up, never a particle to remove: it stays, and
+        // computeStatistics counts it (the run stops in checkStability)
+        if (!std::isfinite(P_.x[i] + P_.y[i] + P_.z[i])) continue;
         scalar* pos[3] = {&P_.x[i], &P_.y[i], &P_.z[i]};
+        int face = -1;
         for (int d = 0; d < dim; ++d)
         {
             scalar& v = *pos[d];
@@ -946,12 +954,20 @@ void sphSolver::afterStep()
                 if (v < box.min[d]) { v += L; if (v >= box.max[d]) v = box.min[d]; }   // min - tiny + L rounds to max
                 else if (v >= box.max[d]) v -= L;
             }
-            else if (!(v >= box.min[d] && v <= box.max[d]))
+            else if (!(v >= box.min[d] && v <= box.max[d]) && face < 0)
             {
-                remove[i] = 1;
+                face = 2*d + (v > box.max[d]);
             }
         }
-        if (!std::isfinite(P_.x[i] + P_.y[i] + P_.z[i])) remove[i] = 1;
+        if (face >= 0 && !model_.blowUp.removeLeaving && P_.kind[i] == fluidKind)
+        {
+            // a closed case: the particle went through a wall; it stays, the run stops
+            ++nLeft;
+            if (first.id < 0 || P_.id[i] < first.id)
+                first = {P_.id[i], P_.phase[i], face, P_.x[i], P_.y[i], P_.z[i], P_.ux[i], P_.uy[i], P_.uz[i]};
+            continue;
+        }
+        remove[i] = face >= 0;
         if (remove[i]) events.push_back({P_.id[i], P_.phase[i], evLost, P_.m[i]});
         nRemove += remove[i];
         if (!remove[i] && P_.kind[i] == fluidKind && i < nearWall_.size() && nearWall_[i])
@@ -964,9 +980,17 @@ void sphSolver::afterStep()
         }
     }
     {
-        std::vector<long long> c{nRemove, nInside, nThrough};
+        std::vector<long long> c{nRemove, nInside, nThrough, nLeft};
         Pstream::reduceSum(c);
-        nRemove = label(c[0]); nInside = label(c[1]); nThrough = label(c[2]);
+        nRemove = label(c[0]); nInside = label(c[1]); nThrough = label(c[2]); nLeft = label(c[3]);
+    }
+    stats_.nLeftStep = nLeft;
+    if (nLeft)
+    {
+        // the lowest id over all ranks, for the message
+        stats_.firstLeaver = {};
+        for (const auto& l : Pstream::allGather(std::vector<stepStatistics::leaver>{first}))
+            if (l.id >= 0 && (stats_.firstLeaver.id < 0 || l.id < stats_.firstLeaver.id)) stats_.firstLeaver = l;
     }
     stats_.nInsideWalls = nInside;
     stats_.nThroughWallLayer = nThrough;
@@ -1116,6 +1140,7 @@ void sphSolver::computeStatistics()
 {
     const std::size_t n = P_.nOwned;
     label nF = 0, nW = 0, nBad = 0, nIn = 0, nOut = 0;
+    long long firstBad = -1;
     scalar maxU2 = 0, maxA2 = 0, ke = 0, minR = 1e300, maxR = -1e300, maxMa = 0;
     #pragma omp parallel for reduction(+ : nF, nW, ke, nBad, nIn, nOut) reduction(max : maxU2, maxA2, maxR, maxMa) \
         reduction(min : minR)
@@ -1129,7 +1154,13 @@ void sphSolver::computeStatistics()
         const scalar u2 = P_.ux[i]*P_.ux[i] + P_.uy[i]*P_.uy[i] + P_.uz[i]*P_.uz[i];
         const scalar a2 = P_.ax[i]*P_.ax[i] + P_.ay[i]*P_.ay[i] + P_.az[i]*P_.az[i];
         const scalar rr = P_.rho[i]/model_.phases[P_.phase[i]].eos.rho0;
-        if (!std::isfinite(u2 + a2 + rr + P_.x[i] + P_.y[i] + P_.z[i])) { ++nBad; continue; }
+        if (!std::isfinite(u2 + a2 + rr + P_.m[i] + P_.x[i] + P_.y[i] + P_.z[i]) || !(rr > 0) || !(P_.m[i] > 0))
+        {
+            ++nBad;
+            #pragma omp critical(sphFirstNonFinite)
+            firstBad = firstBad < 0 ? P_.id[i] : std::min<long long>(firstBad, P_.id[i]);
+            continue;
+        }
         maxU2 = std::max(maxU2, u2);
         maxA2 = std::max(maxA2, a2);
         maxMa = std::max(maxMa, std::sqrt(u2)/cOf_[P_.phase[i]]);
@@ -1143,17 +1174,24 @@ void sphSolver::computeStatistics()
     cnt[5] = stats_.nGhost; cnt[6] = (long long)stats_.nPairs; cnt[7 + 2*nPh] = stats_.nRemoteGhosts;
     cnt[8 + 2*nPh] = mirrorRequests_;
     mirrorRequests_ = 0;
+    std::vector<double> ext(6 + nPh, 0);    // extrema: reduced together below
     for (std::size_t i = 0; i < n; ++i)
     {
         if (P_.kind[i] != fluidKind) continue;
         ++cnt[7 + P_.phase[i]];
         if (i < stranded_.size() && stranded_[i]) ++cnt[7 + nPh + P_.phase[i]];
+        const scalar u2 = P_.ux[i]*P_.ux[i] + P_.uy[i]*P_.uy[i] + P_.uz[i]*P_.uz[i];
+        if (std::isfinite(u2)) ext[6 + P_.phase[i]] = std::max(ext[6 + P_.phase[i]], u2);
     }
     // over all ranks: counts exactly, extrema exactly, the kinetic energy (a
     // logged figure) in MPI's order
     Pstream::reduceSum(cnt);
-    std::vector<double> ext{maxU2, maxA2, maxR, maxMa, -minR};
+    ext[0] = maxU2; ext[1] = maxA2; ext[2] = maxR; ext[3] = maxMa; ext[4] = -minR;
+    ext[5] = firstBad < 0 ? -1e300 : -double(firstBad);     // the lowest id, as a max
     Pstream::reduceMax(ext);
+    stats_.maxUOfPhase.assign(nPh, 0);
+    for (std::size_t k = 0; k < nPh; ++k) stats_.maxUOfPhase[k] = std::sqrt(ext[6 + k]);
+    stats_.firstNonFinite = ext[5] > -1e300 ? label(-ext[5]) : -1;
     maxU2 = ext[0]; maxA2 = ext[1]; maxR = ext[2]; maxMa = ext[3]; minR = -ext[4];
     ke = Pstream::reduceSumLog(ke);
     nF = label(cnt[0]);
@@ -1191,9 +1229,25 @@ void sphSolver::checkStability(scalar dtStable, scalar dtReference, const std::s
     const std::string restart = "The last complete time is " + lastWrite + " (written before the blow-up, "
         "intact): restart from it (startFrom latestTime) after the change.";
     if (stats_.nNonFinite)
-        fatalError(msg() << stats_.nNonFinite << " fluid particles have a NaN or infinite state: the run has "
-                   "blown up. Reduce C1..C4 or maxDeltaT in system/sphSchemes (or raise the speed of sound). "
-                   << restart, "sphSolver::checkStability");
+        fatalError(msg() << stats_.nNonFinite << " fluid particles (the first: id " << stats_.firstNonFinite
+                   << ") have a NaN, infinite or non-positive state (position, velocity, acceleration, density "
+                   "or mass) at time " << time_ << ": the run has blown up. Reduce C1..C4 or maxDeltaT in "
+                   "system/sphSchemes, check the speeds of sound and gravity in constant/ against the flow "
+                   "(c >= 10 |u|max), and the start file. " << restart, "sphSolver::checkStability");
+    if (stats_.nLeftStep)
+    {
+        const auto& l = stats_.firstLeaver;
+        static const char* faces[6] = {"x min", "x max", "y min", "y max", "z min", "z max"};
+        const scalar u = std::sqrt(l.ux*l.ux + l.uy*l.uy + l.uz*l.uz);
+        fatalError(msg() << stats_.nLeftStep << " fluid particles left the domain box at time " << time_
+                   << " (the first: id " << l.id << " of phase " << model_.phases[std::size_t(l.phase)].name
+                   << ", through the " << faces[l.face] << " face at (" << l.x << " " << l.y << " " << l.z
+                   << ") with |u| = " << u << ", Mach " << u/cOf_[std::size_t(l.phase)] << "). The case has no "
+                   "outlet, so a particle can only leave through a wall: the walls leak (too few layers, a gap in "
+                   "the geometry) or the run is blowing up. Check the walls in system/sphSetParticlesDict and reduce "
+                   "C1..C4 or maxDeltaT in system/sphSchemes; if the scene is open and particles may leave, set "
+                   "blowUp { leavingDomain remove; } in system/sphSchemes. " << restart, "sphSolver::checkStability");
+    }
     if (stats_.maxMach > bu.maxMach)
         fatalError(msg() << "Particle " << fastestParticle() << " moves at Mach " << stats_.maxMach
                    << " (|u|/c of its phase), above blowUp.maxMach " << bu.maxMach << " of system/sphSchemes: "

@@ -53,6 +53,19 @@ struct stepStatistics
     scalar kineticEnergy = 0;
     scalar maxMach = 0;             // max |u|/c over fluid particles (c of their phase)
     label nNonFinite = 0;           // fluid particles with a NaN or infinite state
+    label firstNonFinite = -1;      // ... the lowest id among them
+    //- fluid particles that left the domain box this step other than through an
+    //  open boundary, while blowUp.leavingDomain is stop (the run stops on them),
+    //  and the one with the lowest id: where it left, and how fast
+    struct leaver
+    {
+        long long id = -1;
+        int phase = 0, face = 0;    // face 2 d + (0 min, 1 max) of the domain box
+        double x = 0, y = 0, z = 0, ux = 0, uy = 0, uz = 0;
+    };
+    label nLeftStep = 0;
+    leaver firstLeaver;
+    std::vector<scalar> maxUOfPhase;    // max |u| of the fluid particles of each phase
     //- per phase: particles with fluid neighbours but none of their own phase
     //  (stranded in another phase: phase penetration), and the phase's count
     std::vector<label> nStranded, nOfPhase;

@@ -103,6 +103,19 @@ scalar runTime::adjustDeltaT(scalar dt) const
     return n <= 1 ? remaining : (adjust_ ? remaining/n : dt);
 }
 
+void runTime::checkWriteInterval(scalar dtStable) const
+{
+    if (writeControl_ == writeControlType::timeStep || !(writeInterval_ < 0.01*dtStable)) return;
+    fatalIOError(msg() << "writeInterval " << writeInterval_ << " is below the stable time step " << dtStable
+                 << ": every step would write a time directory ("
+                 << std::ceil((endTime_ - time_)/writeInterval_) << " of them to endTime " << endTime_ << ")"
+                 << (writeControl_ == writeControlType::adjustableRunTime
+                         ? ", and the writes would shorten the time step by a factor " : "")
+                 << (writeControl_ == writeControlType::adjustableRunTime ? timeName(dtStable/writeInterval_, 3) : "")
+                 << ". Raise writeInterval to " << dtStable << " or more, or use writeControl timeStep",
+                 dict_.location("writeInterval"), dict_.scopedKey("writeInterval"));
+}
+
 void runTime::advance(scalar dt)
 {
     const scalar target = writeControl_ == writeControlType::adjustableRunTime ? nextWriteTime() : endTime_;

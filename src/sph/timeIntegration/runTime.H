@@ -67,6 +67,9 @@ public:
     //- Limit a stable step so that writes and the end time are hit exactly
     //  (adjustableRunTime); returns the step to take
     scalar adjustDeltaT(scalar dtStable) const;
+    //- Stop when the write interval, not the physics, would set the time step: a
+    //  writeInterval far below the stable step writes every step, each 1/N of it
+    void checkWriteInterval(scalar dtStable) const;
 
     //- Advance by dt (snapping onto the write/end time when the step was aligned)
     void advance(scalar dt);
