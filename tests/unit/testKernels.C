@@ -366,7 +366,7 @@ TYPED_TEST(kernelTest, centralValue)
     });
     if constexpr (std::is_same_v<K, quintic>)
     {
-        // sigma_d of FORMULATION.md: 1/120, 7/(478 pi), 1/(120 pi)
+        // alpha_N of docs/formulation.md section 2: 1/120, 7/(478 pi), 1/(120 pi)
         EXPECT_DOUBLE_EQ(K::alpha(1), 1.0/120);
         EXPECT_DOUBLE_EQ(K::alpha(2), 7.0/(478*pi));
         EXPECT_DOUBLE_EQ(K::alpha(3), 1.0/(120*pi));

@@ -1,5 +1,5 @@
 /*---------------------------------------------------------------------------*\
-  sph4foam: SPH differential operators on a scalar field (FORMULATION.md section 1,
+  sph4foam: SPH differential operators on a scalar field (docs/formulation.md section 3,
   paper Eq. 4a/4b), written with the pair-loop engine (pairLoop.H).
 
 Description
