@@ -12,9 +12,10 @@ Description
          region's, as outlet buffer particles); points past an outlet's
          buffer across its footprint stay empty;
     other points stay empty. A fluid particle gets its phase, velocity U and a
-    density from the region's pressure (uniform: pBack; hydrostatic: rho0 |g|
-    depth below surfaceLevel, measured against gravity), and mass rho dx^N, so
-    that the summation density reproduces it. Ids are 0..N-1.
+    density from the region's pressure (uniform: pBack; hydrostatic: pBack +
+    rho0 |g| depth below surfaceLevel, measured against gravity), and mass rho dx^N,
+    so that the summation density reproduces it. Ids are 0..N-1. Starting a drop
+    or bubble at its Laplace pressure: docs/caseSetup.md section 2.
 
 Usage (system/sphSetParticlesDict)
     dimension   2;

@@ -40,8 +40,9 @@ Description
                    phase's particles into pressure noise (1 % of number density
                    is 4000 Pa in water with c = 20), which the light phase,
                    1000 times lighter, turns into spurious velocities; the
-                   dam break with air at ratio 1000 blows up at t = 0.015 s with
-                   summation and runs with continuity (tutorials/damBreak).
+                   dam break with air at ratio 1000 blows up at t = 0.011 s (a/dx 20;
+                   0.015 s at 40) with summation and runs with continuity
+                   (tutorials/damBreak).
       freeSurface: a liquid whose surrounding gas does not matter. Summation would
                    under-estimate the density at the free surface (missing
                    neighbours) and pull the surface inwards; instead the density
