@@ -16,6 +16,15 @@ damBreak
 
 __version__ = "0.1.0"
 
-from .particles import read_particles, time_series  # noqa: F401
+
+
+def __getattr__(name):
+    # lazily: `python -m sph4foam.particles` must not find the module imported already
+    if name in ("read_particles", "time_series"):
+        from . import particles
+
+        return getattr(particles, name)
+    raise AttributeError(f"module 'sph4foam' has no attribute {name!r}")
+
 
 __all__ = ["read_particles", "time_series", "__version__"]

@@ -29,7 +29,6 @@ The tolerance is reported (log and CSV column ``within_tolerance``), not enforce
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import sys
@@ -39,6 +38,8 @@ import numpy as np
 from .runlog import cost_columns
 
 from .particles import KIND_FLUID, read_particles, time_series
+from .common import cli
+from .common.plotting import pyplot
 
 __all__ = ["read_prosperetti", "map_onto_wave", "amplitude", "case_amplitude", "rms_error",
            "VOF_RMS", "OMEGA0", "main"]
@@ -251,9 +252,7 @@ def cmd_compare(args) -> int:
 
 
 def _plot(rows, tau_ref, a_ref, a0, args):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(1, 2, figsize=(12, 4.2), gridspec_kw={"width_ratios": [2, 1]})
     ax[0].plot(tau_ref, a_ref/a0, "k-", lw=1.2, label="Prosperetti (1981)")
@@ -277,9 +276,9 @@ def _plot(rows, tau_ref, a_ref, a0, args):
     fig.savefig(args.out_png, dpi=120)
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.capillaryWave", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.capillaryWave", __doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("perturb", help="map the particles of a flat interface onto the wave")
     p.add_argument("case")
@@ -290,7 +289,7 @@ def main(argv=None) -> int:
     p.add_argument("--ymax", type=float, default=1.0)
     p.add_argument("--time", default="0")
     c = sub.add_parser("compare", help="amplitude against the reference")
-    c.add_argument("--case", action="append", required=True, help="label=case_dir")
+    c.add_argument("--case", action="append", required=True, type=cli.labelled, help="label=case_dir")
     c.add_argument("--csv", required=True)
     c.add_argument("--wavelength", type=float, default=1.0)
     c.add_argument("--omega0", type=float, default=OMEGA0)

@@ -30,7 +30,6 @@ Command line::
 
 from __future__ import annotations
 
-import argparse
 import csv
 import sys
 from pathlib import Path
@@ -39,6 +38,8 @@ import numpy as np
 
 from .massflow import mass_failures, phase_rates, read_mass_flow
 from .particles import KIND_FLUID, read_particles, time_series
+from .common import cli
+from .common.plotting import pyplot
 
 __all__ = ["profile", "mass_figures", "main"]
 
@@ -120,9 +121,7 @@ def cmd_compare(a) -> int:
             w.writerow(["profile_error"] + list(m))
             w.writerow([f"{e:.6g}"] + [f"{v:.6g}" for v in m.values()])
     if a.out_png:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
         fig, ax = plt.subplots(figsize=(5, 4))
         yy = np.linspace(0, 2 * a.b, 200)
         ax.plot(exact(yy, a.Ubar, a.b) / a.Ubar, yy / (2 * a.b), "k-", label="Poiseuille, same flow rate")
@@ -144,8 +143,9 @@ def cmd_compare(a) -> int:
     return 0 if ok else 1
 
 
+@cli.guard
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m sph4foam.channel", description=__doc__.split("\n")[0])
+    p = cli.parser("sph4foam.channel", __doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("compare", help="profile and mass flow of a channelInletOutlet case")
     c.add_argument("--case", required=True)

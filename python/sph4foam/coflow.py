@@ -23,7 +23,6 @@ Command line::
 
 from __future__ import annotations
 
-import argparse
 import csv
 import sys
 
@@ -31,6 +30,8 @@ import numpy as np
 
 from .massflow import inlet_phases, mass_failures, phase_rates, read_mass_flow
 from .particles import KIND_FLUID, read_particles, time_series
+from .common import cli
+from .common.plotting import pyplot
 
 __all__ = ["phase_figures", "sheet_thickness", "main"]
 
@@ -87,9 +88,7 @@ def cmd_compare(a) -> int:
             w.writeheader()
             w.writerows(rows)
     if a.out_png and len(h):
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
         fig, ax = plt.subplots(1, 2, figsize=(9, 3.5))
         for ph in phases:
             ax[0].plot(flow["Time"], flow["N_" + ph] / np.mean(flow["N_" + ph][-5:]), label=f"N {ph}")
@@ -106,8 +105,9 @@ def cmd_compare(a) -> int:
     return 0 if ok else 1
 
 
+@cli.guard
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m sph4foam.coflow", description=__doc__.split("\n")[0])
+    p = cli.parser("sph4foam.coflow", __doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("compare")
     c.add_argument("--case", required=True)

@@ -34,6 +34,8 @@ import numpy as np
 
 from .front import A_DEFAULT, G_DEFAULT, read_front_csv
 from .runlog import run_cost
+from .common import cli
+from .common.plotting import pyplot
 
 __all__ = ["read_experiment", "compare_series", "summary", "main"]
 
@@ -128,10 +130,7 @@ def _csv(v):
 
 
 def _plot(path, exp, curves, shift, Tmax, title):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(figsize=(7, 5))
     ax.plot(exp["T"], exp["Z_over_a"], "ko", mfc="none", label="Martin & Moyce (1952)")
@@ -271,8 +270,7 @@ def cmd_compare(args) -> int:
 
 
 def _parser():
-    p = argparse.ArgumentParser(prog="python -m sph4foam.damBreak",
-                                description="Dam break (Martin & Moyce 1952) front comparison.")
+    p = cli.parser("sph4foam.damBreak", __doc__)
     sub = p.add_subparsers(dest="command", required=True)
     c = sub.add_parser("compare", help="compare front curves (CSV t,T,Z_over_a) with the experiment")
     c.add_argument("--experiment", default=DEFAULT_EXPERIMENT,
@@ -297,6 +295,7 @@ def _parser():
     return p
 
 
+@cli.guard
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     return args.func(args)

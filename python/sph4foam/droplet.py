@@ -12,7 +12,6 @@ formula; the largest speed as a capillary number |u|max mu/sigma. Command line::
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import sys
@@ -21,6 +20,8 @@ import numpy as np
 
 from .particles import KIND_FLUID, read_particles, time_series
 from .runlog import cost_columns
+from .common import cli
+from .common.plotting import pyplot
 
 __all__ = ["laplace_of_case", "main"]
 
@@ -95,9 +96,7 @@ def cmd_laplace(args) -> int:
                 w.writerow([r["label"], r["dim"], r["dx"], r["n"], r["time"], r["R"], r["dp"], r["dp_exact"],
                             r["error"], r["Ca"], r["roundness"], r["kernel"], r["steps"], r["cpu_s"]])
     if args.out_png:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
         fig, ax = plt.subplots(1, 2, figsize=(10, 4))
         for dim, kern in sorted({(r["dim"], r["kernel"]) for r in rows}):
             sel = sorted((r for r in rows if r["dim"] == dim and r["kernel"] == kern), key=lambda r: r["dx"])
@@ -131,12 +130,12 @@ def cmd_laplace(args) -> int:
     return 0
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.droplet", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.droplet", __doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("laplace")
-    c.add_argument("--case", action="append", required=True, help="label=case_dir (coarse to fine)")
+    c.add_argument("--case", action="append", required=True, type=cli.labelled, help="label=case_dir (coarse to fine)")
     c.add_argument("--sigma", type=float, required=True)
     c.add_argument("--mu", type=float, required=True)
     c.add_argument("--csv")

@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from .particles import KIND_FLUID, _is_time_name, read_particles, time_series
+from .common import cli
 
 __all__ = [
     "A_DEFAULT",
@@ -368,10 +369,7 @@ def read_front_csv(path, a: float = A_DEFAULT, g: float = G_DEFAULT) -> dict:
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="python -m sph4foam.front",
-        description="Dam-break surge front Z/a vs T = t sqrt(2g/a); writes CSV t,T,Z_over_a.",
-    )
+    p = cli.parser("sph4foam.front", __doc__)
     sub = p.add_subparsers(dest="mode", required=True)
 
     def common(sp):
@@ -397,6 +395,7 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+@cli.guard
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     case = Path(args.case)

@@ -29,7 +29,6 @@ status is 0 unless the analysis itself fails.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import sys
@@ -39,6 +38,8 @@ import numpy as np
 from .runlog import cost_columns
 
 from .particles import KIND_FLUID, read_particles, time_series
+from .common import cli
+from .common.plotting import pyplot
 
 __all__ = [
     "lamb_omega",
@@ -420,9 +421,7 @@ def cmd_frequency(args) -> int:
 
 
 def _plot(rows, args, wt_ref):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     for r in rows:
@@ -461,12 +460,12 @@ def _plot(rows, args, wt_ref):
     fig.savefig(args.out_png, dpi=120)
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.oscillation", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.oscillation", __doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("frequency")
-    c.add_argument("--case", action="append", required=True, help="label=case_dir (coarse to fine)")
+    c.add_argument("--case", action="append", required=True, type=cli.labelled, help="label=case_dir (coarse to fine)")
     c.add_argument("--sigma", type=float, required=True)
     c.add_argument("--rho-l", type=float, default=1.0)
     c.add_argument("--rho-ratio", type=float, default=1.0, help="rho_gas/rho_liquid")

@@ -78,7 +78,6 @@ d1 = d2 = 20 dx, a = 40 dx (80 dx of fluid, 800 particles, 320 steps).
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import os
@@ -92,6 +91,7 @@ from pathlib import Path
 import numpy as np
 
 from .particles import KIND_FLUID, KIND_OUTLET, read_particles, time_series
+from .common import cli
 
 __all__ = ["Params", "write_case", "set_pulse", "probe_series", "measure", "run_case", "run", "main"]
 
@@ -440,9 +440,9 @@ def run(directory, treatments=TREATMENTS, prm: Params | None = None, csv_path=No
     return rows
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.outletReflection", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.outletReflection", __doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="build, run and measure the duct case per treatment")
     r.add_argument("--dir", required=True)

@@ -31,6 +31,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .common import cli
+from .common.cli import InputError
+
 __all__ = [
     "KIND_FLUID",
     "KIND_WALL",
@@ -42,7 +45,9 @@ __all__ = [
     "read_particles",
     "write_particles",
     "time_series",
+    "particle_series",
     "ParticleFileError",
+    "main",
 ]
 
 KIND_FLUID = 0
@@ -55,6 +60,9 @@ PARTICLE_FILE = "particles.hdf"
 SERIES_FILE = "particles.hdf.series"
 
 VTK_VERTEX = 1
+
+# what the message of a bad particle file suggests
+_FIX = "not a particle file of sphFoam (VTKHDF UnstructuredGrid of vertices): rerun the time or give another file"
 
 # keys of the returned dict that are not point-data arrays
 _META_KEYS = (
@@ -72,8 +80,11 @@ _META_KEYS = (
 )
 
 
-class ParticleFileError(ValueError):
-    """The file is not a particle file in the expected VTKHDF layout."""
+class ParticleFileError(InputError, ValueError):
+    """The file is not a particle file in the expected VTKHDF layout (or not readable)."""
+
+    def __init__(self, path, what: str, fix: str = _FIX):
+        super().__init__(what, path, fix)
 
 
 def _to_str(value) -> str:
@@ -121,88 +132,106 @@ def read_particles(path, *, validate: bool = True) -> dict:
     import h5py
 
     path = Path(path)
-    with h5py.File(path, "r") as f:
-        if "VTKHDF" not in f:
-            raise ParticleFileError(f"{path}: no /VTKHDF group")
-        g = f["VTKHDF"]
-        vtype = _to_str(g.attrs.get("Type", b""))
-        version = tuple(int(v) for v in np.asarray(g.attrs.get("Version", [])).reshape(-1))
-        if validate:
-            if vtype != "UnstructuredGrid":
-                raise ParticleFileError(f"{path}: /VTKHDF Type is {vtype!r}, not 'UnstructuredGrid'")
-            if len(version) < 1 or version[0] < 1:
-                raise ParticleFileError(f"{path}: /VTKHDF Version {version!r} not supported")
-        for name in ("Points", "NumberOfPoints"):
+    if not path.is_file():
+        raise ParticleFileError(path, "no such file" if not path.exists() else "not a file",
+                                "give a <case>/<time>/particles.hdf written by sphFoam")
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:   # truncated, corrupt or not HDF5 at all
+        raise ParticleFileError(path, f"not a readable HDF5 file ({e})") from None
+    try:
+        with f:
+            return _read(f, path, validate)
+    except (OSError, KeyError, TypeError) as e:   # a damaged dataset or attribute inside
+        raise ParticleFileError(path, f"unreadable ({type(e).__name__}: {e})") from None
+
+
+class ParticleData(dict):
+    """The dict of ``read_particles``: a missing array is an error naming the file."""
+
+    def __missing__(self, key):
+        raise MissingArray(self.get("path"), f"no array {key!r}",
+                           f"the file has {sorted(self.get('point_data', {}))}; rerun with a solver that writes it")
+
+
+class MissingArray(ParticleFileError, KeyError):
+    __str__ = InputError.__str__
+
+
+def _read(f, path: Path, validate: bool) -> dict:
+    if "VTKHDF" not in f:
+        raise ParticleFileError(path, "no /VTKHDF group")
+    g = f["VTKHDF"]
+    vtype = _to_str(g.attrs.get("Type", b""))
+    version = tuple(int(v) for v in np.asarray(g.attrs.get("Version", [])).reshape(-1))
+    if validate:
+        if vtype != "UnstructuredGrid":
+            raise ParticleFileError(path, f"/VTKHDF Type is {vtype!r}, not 'UnstructuredGrid'")
+        if len(version) < 1 or version[0] < 1:
+            raise ParticleFileError(path, f"/VTKHDF Version {version!r} not supported")
+    for name in ("Points", "NumberOfPoints"):
+        if name not in g:
+            raise ParticleFileError(path, f"/VTKHDF/{name} missing")
+
+    points = np.asarray(g["Points"][...], dtype=np.float64)
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise ParticleFileError(path, f"Points has shape {points.shape}, expected (N, 3)")
+    # several pieces (one per writing process) are concatenated; sizes add up
+    n_points = int(np.asarray(g["NumberOfPoints"][...], dtype=np.int64).sum())
+
+    if validate:
+        if n_points != points.shape[0]:
+            raise ParticleFileError(path, f"NumberOfPoints {n_points} != len(Points) {points.shape[0]}")
+        for name in ("NumberOfCells", "NumberOfConnectivityIds", "Connectivity", "Offsets", "Types"):
             if name not in g:
-                raise ParticleFileError(f"{path}: /VTKHDF/{name} missing")
+                raise ParticleFileError(path, f"/VTKHDF/{name} missing")
+        n_pieces = np.asarray(g["NumberOfPoints"]).size
+        n_cells = int(np.asarray(g["NumberOfCells"][...]).sum())
+        n_conn = int(np.asarray(g["NumberOfConnectivityIds"][...]).sum())
+        types = np.asarray(g["Types"][...])
+        conn = g["Connectivity"]
+        offs = g["Offsets"]
+        if types.shape[0] != n_cells:
+            raise ParticleFileError(path, f"len(Types) {types.shape[0]} != NumberOfCells {n_cells}")
+        if conn.shape[0] != n_conn:
+            raise ParticleFileError(path, f"len(Connectivity) {conn.shape[0]} != NumberOfConnectivityIds {n_conn}")
+        if offs.shape[0] != n_cells + n_pieces:
+            raise ParticleFileError(path, f"len(Offsets) {offs.shape[0]} != NumberOfCells + pieces {n_cells + n_pieces}")
+        if n_cells and not np.all(types == VTK_VERTEX):
+            raise ParticleFileError(path, "not all cells are VTK_VERTEX (1)")
 
-        points = np.asarray(g["Points"][...], dtype=np.float64)
-        if points.ndim != 2 or points.shape[1] != 3:
-            raise ParticleFileError(f"{path}: Points has shape {points.shape}, expected (N, 3)")
-        # several pieces (one per writing process) are concatenated; sizes add up
-        n_points = int(np.asarray(g["NumberOfPoints"][...], dtype=np.int64).sum())
+    point_data: dict[str, np.ndarray] = {}
+    if "PointData" in g:
+        for name, ds in g["PointData"].items():
+            if not hasattr(ds, "shape"):
+                continue  # a sub-group: not an array
+            arr = np.asarray(ds[...])
+            if validate and arr.shape[0] != points.shape[0]:
+                raise ParticleFileError(path, f"PointData/{name} has {arr.shape[0]} values for {points.shape[0]} points")
+            point_data[name] = arr
 
-        if validate:
-            if n_points != points.shape[0]:
-                raise ParticleFileError(
-                    f"{path}: NumberOfPoints {n_points} != len(Points) {points.shape[0]}"
-                )
-            for name in ("NumberOfCells", "NumberOfConnectivityIds", "Connectivity", "Offsets", "Types"):
-                if name not in g:
-                    raise ParticleFileError(f"{path}: /VTKHDF/{name} missing")
-            n_pieces = np.asarray(g["NumberOfPoints"]).size
-            n_cells = int(np.asarray(g["NumberOfCells"][...]).sum())
-            n_conn = int(np.asarray(g["NumberOfConnectivityIds"][...]).sum())
-            types = np.asarray(g["Types"][...])
-            conn = g["Connectivity"]
-            offs = g["Offsets"]
-            if types.shape[0] != n_cells:
-                raise ParticleFileError(f"{path}: len(Types) {types.shape[0]} != NumberOfCells {n_cells}")
-            if conn.shape[0] != n_conn:
-                raise ParticleFileError(
-                    f"{path}: len(Connectivity) {conn.shape[0]} != NumberOfConnectivityIds {n_conn}"
-                )
-            if offs.shape[0] != n_cells + n_pieces:
-                raise ParticleFileError(
-                    f"{path}: len(Offsets) {offs.shape[0]} != NumberOfCells + pieces {n_cells + n_pieces}"
-                )
-            if n_cells and not np.all(types == VTK_VERTEX):
-                raise ParticleFileError(f"{path}: not all cells are VTK_VERTEX (1)")
+    field_data: dict[str, np.ndarray] = {}
+    if "FieldData" in g:
+        for name, ds in g["FieldData"].items():
+            if hasattr(ds, "shape"):
+                field_data[name] = np.asarray(ds[...])
 
-        point_data: dict[str, np.ndarray] = {}
-        if "PointData" in g:
-            for name, ds in g["PointData"].items():
-                if not hasattr(ds, "shape"):
-                    continue  # a sub-group: not an array
-                arr = np.asarray(ds[...])
-                if validate and arr.shape[0] != points.shape[0]:
-                    raise ParticleFileError(
-                        f"{path}: PointData/{name} has {arr.shape[0]} values for {points.shape[0]} points"
-                    )
-                point_data[name] = arr
+    phases: list[str] = []
+    dimension = None
+    dx = None
+    next_id = None
+    if "sph4foam" in f:
+        a = f["sph4foam"].attrs
+        if "phases" in a:
+            phases = _to_str_list(a["phases"])
+        if "dimension" in a:
+            dimension = _scalar(a["dimension"], int)
+        if "dx" in a:
+            dx = _scalar(a["dx"], float)
+        if "nextId" in a:
+            next_id = _scalar(a["nextId"], int)
 
-        field_data: dict[str, np.ndarray] = {}
-        if "FieldData" in g:
-            for name, ds in g["FieldData"].items():
-                if hasattr(ds, "shape"):
-                    field_data[name] = np.asarray(ds[...])
-
-        phases: list[str] = []
-        dimension = None
-        dx = None
-        next_id = None
-        if "sph4foam" in f:
-            a = f["sph4foam"].attrs
-            if "phases" in a:
-                phases = _to_str_list(a["phases"])
-            if "dimension" in a:
-                dimension = _scalar(a["dimension"], int)
-            if "dx" in a:
-                dx = _scalar(a["dx"], float)
-            if "nextId" in a:
-                next_id = _scalar(a["nextId"], int)
-
-    out: dict = {
+    out = ParticleData({
         "path": str(path),
         "points": points,
         "n_points": n_points,
@@ -215,7 +244,7 @@ def read_particles(path, *, validate: bool = True) -> dict:
         "dx": dx,
         "nextId": next_id,
         "version": version,
-    }
+    })
     for name, arr in point_data.items():
         if name in _META_KEYS:
             continue  # reachable as out["point_data"][name]
@@ -231,29 +260,39 @@ def _is_time_name(name: str) -> bool:
     return True
 
 
-def time_series(case_dir, filename: str = PARTICLE_FILE) -> list[tuple[float, Path]]:
+def _series_index(series: Path) -> list[dict]:
+    try:
+        with open(series) as fh:
+            files = json.load(fh).get("files", [])
+        return [{"name": str(e["name"]), **({"time": float(e["time"])} if "time" in e else {})} for e in files]
+    except (ValueError, KeyError, TypeError, AttributeError) as e:
+        raise InputError(f"not a particle-file index ({type(e).__name__}: {e})", series,
+                         "remove it (the time directories are read instead) or rerun the case") from None
+
+
+def time_series(case_dir, filename: str = PARTICLE_FILE, *, complete: bool = False) -> list[tuple[float, Path]]:
     """``[(time, path), ...]`` of the particle files of a case, sorted by time.
 
     Uses ``<case>/particles.hdf.series`` when present (entries whose file is
     missing are dropped with a warning), otherwise the time directories
-    (OpenFOAM-style numeric names) that hold ``particles.hdf``.
+    (OpenFOAM-style numeric names) that hold ``particles.hdf``. With ``complete``
+    nothing is dropped: a listed file that is missing, or a time directory without
+    the file, is an ``InputError`` naming them.
     """
     case_dir = Path(case_dir)
     series = case_dir / (filename + ".series")
     items: list[tuple[float, Path]] = []
+    lost: list[str] = []
     if series.is_file():
-        with open(series) as fh:
-            index = json.load(fh)
-        for entry in index.get("files", []):
+        for entry in _series_index(series):
             p = Path(entry["name"])
             if not p.is_absolute():
                 p = case_dir / p
-            if "time" in entry:
-                t = float(entry["time"])
-            else:
-                t = float(p.parent.name)
+            t = entry["time"] if "time" in entry else float(p.parent.name)
             if not p.is_file():
-                warnings.warn(f"{series}: listed file {p} does not exist; skipped")
+                if not complete:
+                    warnings.warn(f"{series}: listed file {p} does not exist; skipped")
+                lost.append(str(p.relative_to(case_dir)) if p.is_relative_to(case_dir) else str(p))
                 continue
             items.append((t, p))
     else:
@@ -262,7 +301,26 @@ def time_series(case_dir, filename: str = PARTICLE_FILE) -> list[tuple[float, Pa
                 p = Path(entry.path) / filename
                 if p.is_file():
                     items.append((float(entry.name), p))
+                else:
+                    lost.append(f"{entry.name}/{filename}")
+    if complete and lost:
+        raise InputError(f"missing particle files {sorted(lost)}", case_dir,
+                         "rerun those times, or remove the time directories (and their index entries)")
     items.sort(key=lambda tp: tp[0])
+    return items
+
+
+def particle_series(case_dir, filename: str = PARTICLE_FILE, *, complete: bool = False) -> list[tuple[float, Path]]:
+    """``time_series`` of a case an analysis needs: a missing case directory or one without
+    particle files is an ``InputError`` naming it (not an empty list)."""
+    case_dir = Path(case_dir)
+    if not case_dir.is_dir():
+        raise InputError("no such case directory" if not case_dir.exists() else "not a directory", case_dir,
+                         "give the case directory (the one holding system/ and the time directories)")
+    items = time_series(case_dir, filename, complete=complete)
+    if not items:
+        raise InputError(f"no particle files (<time>/{filename})", case_dir,
+                         "run sphSetParticles and sphFoam on the case first")
     return items
 
 
@@ -328,3 +386,30 @@ def write_particles(
         s.attrs["dimension"] = int(dimension)
         s.attrs["dx"] = np.float64(dx)
     return path
+
+
+@cli.guard
+def main(argv=None) -> int:
+    ap = cli.parser("sph4foam.particles", "Summary of particle files: a file, or every time of a case.\n\n"
+                    "    python -m sph4foam.particles FILE_OR_CASE [--arrays]")
+    ap.add_argument("path", help="a particles.hdf file or a case directory")
+    ap.add_argument("--arrays", action="store_true", help="list the point arrays with their shapes")
+    a = ap.parse_args(argv)
+    p = Path(a.path)
+    files = [(None, p)] if p.is_file() else particle_series(p, complete=True)
+    for _, f in files:
+        d = read_particles(f)
+        kinds = np.bincount(np.asarray(d["kind"], dtype=np.int64), minlength=4) if d["n_points"] else np.zeros(4, int)
+        print(f"{f}: time {d['time']}, {d['n_points']} particles ("
+              + ", ".join(f"{KIND_NAMES[k]} {kinds[k]}" for k in KIND_NAMES) + f"), phases {d['phases']}, "
+              f"dimension {d['dimension']}, dx {d['dx']}")
+        if a.arrays:
+            for name, arr in d["point_data"].items():
+                print(f"    {name:10s} {arr.dtype} {arr.shape}")
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+
+    sys.exit(main())

@@ -18,7 +18,6 @@ resolutions. Command line::
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import sys
@@ -27,6 +26,8 @@ from pathlib import Path
 import numpy as np
 
 from .particles import KIND_FLUID, read_particles, time_series
+from .common import cli
+from .common.plotting import pyplot
 
 __all__ = ["read_series", "analytic_poiseuille", "sph_profile", "compare_case", "main"]
 
@@ -130,9 +131,7 @@ def cmd_compare(args) -> int:
             w.writerow(header)
             w.writerows(rows)
     if args.out_png:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
         fig, ax = plt.subplots(figsize=(7, 5))
         fine = np.linspace(0, 1, 201)
         for th in ths:
@@ -162,13 +161,13 @@ def cmd_compare(args) -> int:
     return 0
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.poiseuille", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.poiseuille", __doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("compare", help="L2 error against the tabulated series")
     c.add_argument("--csv", required=True)
-    c.add_argument("--case", action="append", required=True, help="label=case_dir (coarse to fine)")
+    c.add_argument("--case", action="append", required=True, type=cli.labelled, help="label=case_dir (coarse to fine)")
     c.add_argument("--L", type=float, default=1e-3)
     c.add_argument("--nu", type=float, default=1e-6)
     c.add_argument("--F", type=float, default=2e-4)

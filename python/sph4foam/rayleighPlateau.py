@@ -56,7 +56,6 @@ Each case directory holds ``system/parameters`` with ``wavelength``, ``radius`` 
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import re
@@ -66,6 +65,8 @@ from pathlib import Path
 import numpy as np
 
 from .particles import KIND_FLUID, read_particles, time_series
+from .common import cli
+from .common.plotting import pyplot
 
 __all__ = [
     "rayleigh_inviscid",
@@ -427,9 +428,7 @@ def cmd_compare(args) -> int:
 
 
 def _plot(args, cases, table, summary, rho_ratio, ref_name):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     for c in cases:
@@ -471,12 +470,12 @@ def _plot(args, cases, table, summary, rho_ratio, ref_name):
     fig.savefig(args.out_png, dpi=120)
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.rayleighPlateau", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.rayleighPlateau", __doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("compare", help="amplitude series, growth-rate fits and the optimum kR")
-    c.add_argument("--case", action="append", required=True, help="label=case_dir")
+    c.add_argument("--case", action="append", required=True, type=cli.labelled, help="label=case_dir")
     c.add_argument("--sigma", type=float, required=True)
     c.add_argument("--rho", type=float, required=True, help="liquid density")
     c.add_argument("--rho-gas", type=float, required=True)

@@ -33,7 +33,6 @@ Command line::
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import sys
@@ -44,6 +43,8 @@ import numpy as np
 from .runlog import cost_columns
 
 from .particles import KIND_FLUID, read_particles, time_series
+from .common import cli
+from .common.plotting import pyplot
 
 __all__ = [
     "H_DEFAULT",
@@ -280,9 +281,7 @@ def cmd_compare(args) -> int:
 
 
 def _plot(args, cases, t_ref, yb_ref, ys_ref):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(1, 3, figsize=(13, 4.6), gridspec_kw={"width_ratios": [2.2, 1, 1]})
     ax[0].plot(t_ref, yb_ref, "ko", ms=4, mfc="none", label="He et al. 1999 bubble")
@@ -320,9 +319,9 @@ def _plot(args, cases, t_ref, yb_ref, ys_ref):
     fig.savefig(args.out_png, dpi=120)
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.rayleighTaylor", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.rayleighTaylor", __doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     for name in ("track", "compare"):
         c = sub.add_parser(name)
@@ -330,7 +329,7 @@ def main(argv=None) -> int:
             c.add_argument("case_dir")
             c.add_argument("--out")
         else:
-            c.add_argument("--case", action="append", required=True, help="label=case_dir (coarse to fine)")
+            c.add_argument("--case", action="append", required=True, type=cli.labelled, help="label=case_dir (coarse to fine)")
             c.add_argument("--reference", required=True, help="rayleigh_taylor_he1999_bubble_spike.csv")
             c.add_argument("--tmax", type=float, default=2.5, help="end of the tolerance window in t*")
             c.add_argument("--tolerance", type=float, default=0.05, help="largest |deviation|/H allowed")

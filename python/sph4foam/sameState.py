@@ -15,7 +15,6 @@ Exit status 0 when every compared time agrees, 1 otherwise; one line per time.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -23,6 +22,7 @@ import h5py
 import numpy as np
 
 from .particles import read_particles, time_series
+from .common import cli
 
 
 def state_by_id(path) -> tuple[dict, float]:
@@ -59,9 +59,9 @@ def differences(a_path, b_path, rtol: float = 0.0) -> list[str]:
     return out
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.sameState", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.sameState", __doc__)
     ap.add_argument("a", type=Path)
     ap.add_argument("b", type=Path)
     ap.add_argument("--times", default="all", help="all (the times both cases hold), latest, or a list T1,T2")

@@ -54,7 +54,6 @@ cells, columns variants), the Markdown table also printed; one case folder per r
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import math
@@ -69,6 +68,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from .common import cli
 
 __all__ = ["Cell", "VARIANTS", "DEFAULT_VARIANTS", "default_cells", "quick_cells", "run_matrix",
            "run_cell", "classify", "parse_log", "stranded_fraction", "main"]
@@ -695,9 +695,9 @@ def write_outputs(rows: list[dict], variants: list[str], out: Path) -> None:
     (out / "stability.md").write_text(markdown_table(rows, variants))
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.stability", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.stability", __doc__)
     ap.add_argument("--out", default="stabilityMatrix", help="work folder (default ./stabilityMatrix)")
     ap.add_argument("--quick", action="store_true", help="three cells, two variants, N 24, 300 steps (< 1 min)")
     ap.add_argument("--variants", help="comma-separated names of VARIANTS (default: %s)" % ",".join(DEFAULT_VARIANTS))
