@@ -37,8 +37,9 @@ import numpy as np
 
 from .runlog import cost_columns
 
-from .particles import KIND_FLUID, read_particles, time_series
+from .particles import KIND_FLUID, read_particles, particle_series
 from .common import cli
+from .common.tables import read_table
 from .common.plotting import pyplot
 
 __all__ = ["read_prosperetti", "map_onto_wave", "amplitude", "case_amplitude", "rms_error",
@@ -51,11 +52,7 @@ OMEGA0 = 11.1366559937          # sqrt(sigma k^3/(rho1 + rho2)), k = 2 pi, sigma
 
 def read_prosperetti(path):
     """(tau, a, a_over_a0) arrays of capillary_wave_prosperetti.csv."""
-    with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
-    names = lines[0].split(",")
-    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    col = {n: data[:, i] for i, n in enumerate(names)}
+    col = read_table(path, ("tau", "a", "a_over_a0"))
     return col["tau"], col["a"], col["a_over_a0"]
 
 
@@ -90,6 +87,7 @@ def perturb_case(case_dir, amplitude, wavelength=1.0, x0=0.0, ymin=-1.0, ymax=1.
     from pathlib import Path
 
     path = Path(case_dir)/time_name/"particles.hdf"
+    read_particles(path)   # a missing or damaged file is an error naming it, before the edit
     with h5py.File(path, "r+") as f:
         g = f["VTKHDF"]
         pd = g["PointData"]
@@ -140,7 +138,7 @@ def case_amplitude(case_dir, wavelength=1.0, x0=0.0, liquid_phase=0):
     """dict of arrays t, a, a_liquid, a_gas, b and dx, particles (fluid), walls."""
     t, a, al, ag, b = [], [], [], [], []
     dx = npart = nwall = None
-    for ti, path in time_series(case_dir):
+    for ti, path in particle_series(case_dir):
         p = read_particles(path)
         ai, (ali, agi), bi = amplitude_of(p, wavelength, x0, liquid_phase)
         t.append(ti); a.append(ai); al.append(ali); ag.append(agi); b.append(bi)

@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from .massflow import mass_failures, phase_rates, read_mass_flow
-from .particles import KIND_FLUID, read_particles, time_series
+from .particles import KIND_FLUID, read_particles, particle_series
 from .common import cli
 from .common.plotting import pyplot
 
@@ -50,7 +50,7 @@ def profile(case_dir, x_probe: float, t0: float, t1: float, b: float, Ubar: floa
     sums = None
     counts = None
     edges = None
-    for t, path in time_series(case_dir):
+    for t, path in particle_series(case_dir):
         if t < t0 - 1e-12 or t > t1 + 1e-12:
             continue
         d = read_particles(path)
@@ -74,7 +74,7 @@ def profile(case_dir, x_probe: float, t0: float, t1: float, b: float, Ubar: floa
         np.add.at(ysum, rows[ok], ys)
         np.add.at(counts, rows[ok], 1)
     if edges is None:
-        raise SystemExit(f"{case_dir}: no written time in [{t0}, {t1}]")
+        raise cli.InputError(f"no written time in [{t0}, {t1}]", case_dir, "give --t0/--t1 within the written times")
     with np.errstate(invalid="ignore"):
         return ysum / counts, sums / counts, dsum / counts, counts
 

@@ -29,7 +29,7 @@ import sys
 import numpy as np
 
 from .massflow import inlet_phases, mass_failures, phase_rates, read_mass_flow
-from .particles import KIND_FLUID, read_particles, time_series
+from .particles import KIND_FLUID, read_particles, particle_series
 from .common import cli
 from .common.plotting import pyplot
 
@@ -47,7 +47,7 @@ def phase_figures(flow: dict, phase: str, t0: float, t1: float, inlets: list[str
 
 def sheet_thickness(case_dir, x_mid: float, t0: float, t1: float, liquid: int = 0):
     times, thick = [], []
-    for t, path in time_series(case_dir):
+    for t, path in particle_series(case_dir):
         if t < t0 - 1e-12 or t > t1 + 1e-12:
             continue
         d = read_particles(path)

@@ -3,7 +3,7 @@
 ::
 
     python -m sph4foam.damBreak compare \\
-        --experiment /work/shared/validation/dam_break_martin_moyce1952_front.csv \\
+        [--experiment tutorials/resources/validation/dam_break_martin_moyce1952_front.csv] \\
         --series interFoam=tutorials/damBreak/interFoam/postProcessing/front.csv \\
         --series sph=front_sph.csv \\
         --shift 0.15 --Tmax 2.5 --out-csv compare.csv --out-png compare.png \\
@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -35,11 +36,15 @@ import numpy as np
 from .front import A_DEFAULT, G_DEFAULT, read_front_csv
 from .runlog import run_cost
 from .common import cli
+from .common.tables import read_table
 from .common.plotting import pyplot
 
 __all__ = ["read_experiment", "compare_series", "summary", "main"]
 
-DEFAULT_EXPERIMENT = "/work/shared/validation/dam_break_martin_moyce1952_front.csv"
+# the validation data of the repository ($SPH4FOAM_VALIDATION, as bin/tools/RunFunctions sets it)
+VALIDATION = Path(os.environ.get("SPH4FOAM_VALIDATION",
+                                 Path(__file__).resolve().parents[2] / "tutorials" / "resources" / "validation"))
+DEFAULT_EXPERIMENT = str(VALIDATION / "dam_break_martin_moyce1952_front.csv")
 
 
 def read_experiment(path) -> dict:
@@ -47,25 +52,10 @@ def read_experiment(path) -> dict:
 
     The time column is ``T`` or ``T_MM`` (``T = t sqrt(2g/a)``), the front ``Z_over_a``.
     """
-    comments, lines = [], []
-    with open(path) as fh:
-        for ln in fh:
-            s = ln.strip()
-            if not s:
-                continue
-            if s.startswith("#"):
-                comments.append(s.lstrip("#").strip())
-            else:
-                lines.append(s)
-    names = [n.strip() for n in lines[0].split(",")]
-    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]], dtype=float)
-    data = data.reshape(-1, len(names))
-    cols = {n: data[:, i] for i, n in enumerate(names)}
-    tcol = next((c for c in ("T", "T_MM") if c in cols), None)
-    if tcol is None or "Z_over_a" not in cols:
-        raise ValueError(f"{path}: needs columns T (or T_MM) and Z_over_a, has {names}")
+    cols = read_table(path, (("T", "T_MM"), "Z_over_a"))
+    tcol = next(c for c in ("T", "T_MM") if c in cols)
     order = np.argsort(cols[tcol], kind="stable")
-    return {"T": cols[tcol][order], "Z_over_a": cols["Z_over_a"][order], "comments": comments}
+    return {"T": cols[tcol][order], "Z_over_a": cols["Z_over_a"][order], "comments": cols["comments"]}
 
 
 def _interp(T_sim, Z_sim, T_query):

@@ -18,9 +18,10 @@ import sys
 
 import numpy as np
 
-from .particles import KIND_FLUID, read_particles, time_series
+from .particles import KIND_FLUID, read_particles, particle_series
 from .runlog import cost_columns
 from .common import cli
+from .common.tables import read_table
 from .common.plotting import pyplot
 
 __all__ = ["laplace_of_case", "main"]
@@ -28,18 +29,15 @@ __all__ = ["laplace_of_case", "main"]
 
 def _reference(path, dim):
     """(R/L, dp L/sigma) of the CSV's row for this dimension."""
-    with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
-    names = lines[0].split(",")
-    for ln in lines[1:]:
-        v = dict(zip(names, ln.split(",")))
-        if int(v["dim"]) == dim:
-            return float(v["R_eq_over_L"]), float(v["dp_L_over_sigma"])
-    raise ValueError(f"{path}: no row for dim {dim}")
+    t = read_table(path, ("dim", "R_eq_over_L", "dp_L_over_sigma"))
+    for d, r, dp in zip(t["dim"], t["R_eq_over_L"], t["dp_L_over_sigma"]):
+        if int(d) == dim:
+            return float(r), float(dp)
+    raise cli.InputError(f"no row for dim {dim}", path, "give laplace_square_droplet.csv")
 
 
 def laplace_of_case(case_dir, sigma, mu, drop_phase=0):
-    t, path = time_series(case_dir)[-1]
+    t, path = particle_series(case_dir)[-1]
     p = read_particles(path)
     fluid = p["kind"] == KIND_FLUID
     dim = int(p["dimension"])
@@ -110,7 +108,7 @@ def cmd_laplace(args) -> int:
         # the finest 2D case (or the last case, a slice through its centre if 3D)
         pick = sorted((r["dx"], i) for i, r in enumerate(rows) if r["dim"] == 2 and r["kernel"] == rows[0]["kernel"])
         i = pick[0][1] if pick else len(rows) - 1
-        t, path = time_series(args.case[i].partition("=")[2])[-1]
+        t, path = particle_series(args.case[i].partition("=")[2])[-1]
         p = read_particles(path)
         fl = p["kind"] == KIND_FLUID
         if rows[i]["dim"] == 3:

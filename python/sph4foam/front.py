@@ -28,8 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .particles import KIND_FLUID, _is_time_name, read_particles, time_series
+from .particles import KIND_FLUID, _is_time_name, read_particles, particle_series
 from .common import cli
+from .common.tables import read_table
 
 __all__ = [
     "A_DEFAULT",
@@ -93,7 +94,7 @@ def sph_front_from_arrays(
     return float(liq[ok, 0].max() - x0)
 
 
-def _phase_index(phases: list[str], phase) -> int:
+def _phase_index(phases: list[str], phase, path=None) -> int:
     if isinstance(phase, (int, np.integer)):
         return int(phase)
     if phase in phases:
@@ -101,7 +102,7 @@ def _phase_index(phases: list[str], phase) -> int:
     try:
         return int(phase)
     except (TypeError, ValueError):
-        raise ValueError(f"phase {phase!r} not in the file's phase list {phases}") from None
+        raise cli.InputError(f"no phase {phase!r}", path, f"the phases are {phases}: give --phase") from None
 
 
 def sph_front(
@@ -118,7 +119,7 @@ def sph_front(
         if not dx:
             raise ValueError("no dx in the file: give radius or dx")
         radius = 2.0 * dx
-    iphase = _phase_index(list(data.get("phases") or []), phase)
+    iphase = _phase_index(list(data.get("phases") or []), phase, data.get("path"))
     n = data["points"].shape[0]
     kind = data.get("kind", np.full(n, KIND_FLUID))
     phase_arr = data.get("phase", np.zeros(n, dtype=int))
@@ -138,7 +139,7 @@ def sph_front_series(
 ):
     """``(t, front)`` arrays over all particle files of an SPH case."""
     ts, fs = [], []
-    for t_index, path in time_series(case_dir):
+    for t_index, path in particle_series(case_dir):
         data = read_particles(path)
         t = data["time"] if data["time"] is not None else t_index
         ts.append(t)
@@ -343,19 +344,8 @@ def read_front_csv(path, a: float = A_DEFAULT, g: float = G_DEFAULT) -> dict:
     Returns ``{"t", "T", "Z_over_a"}`` arrays (``T`` from ``t`` when absent, ``t``
     from ``T`` when absent), sorted by ``T``, rows with NaN front dropped.
     """
-    with open(path) as fh:
-        lines = [ln.strip() for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
-    if not lines:
-        raise ValueError(f"{path}: empty")
-    names = [n.strip() for n in lines[0].split(",")]
-    rows = [[float(v) if v.strip() else math.nan for v in ln.split(",")] for ln in lines[1:]]
-    data = np.array(rows, dtype=float).reshape(-1, len(names))
-    cols = {n: data[:, i] for i, n in enumerate(names)}
-    if "Z_over_a" not in cols:
-        raise ValueError(f"{path}: no Z_over_a column (columns: {names})")
+    cols = read_table(path, ("Z_over_a", ("T", "t")), blank=math.nan)
     if "T" not in cols:
-        if "t" not in cols:
-            raise ValueError(f"{path}: needs a T or t column (columns: {names})")
         cols["T"] = dimensionless_time(cols["t"], a, g)
     if "t" not in cols:
         cols["t"] = cols["T"] / math.sqrt(2.0 * g / a)
@@ -400,23 +390,21 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     case = Path(args.case)
     if not case.is_dir():
-        print(f"error: {case} is not a directory", file=sys.stderr)
-        return 2
+        raise cli.InputError("no such case directory" if not case.exists() else "not a directory", case,
+                             "give the case directory")
     if args.mode == "sph":
-        if not time_series(case):
-            print(f"error: no particle files in {case}", file=sys.stderr)
-            return 1
+        series = particle_series(case)
         radius = args.radius
         if radius is None and args.radius_dx != 2.0:
             # radius_dx applied per file through dx
-            first = read_particles(time_series(case)[0][1])
+            first = read_particles(series[0][1])
             dx = args.dx if args.dx is not None else first["dx"]
             radius = args.radius_dx * dx
         t, f = sph_front_series(case, args.phase, radius, args.min_neighbours, args.x0, args.dx)
     else:
         if not vof_times(case, args.field):
-            print(f"error: no time directories with {args.field} in {case}", file=sys.stderr)
-            return 1
+            raise cli.InputError(f"no time directories with {args.field}", case,
+                                 "run interFoam on the case first, or give --field")
         t, f = vof_front_series(case, args.field, args.level, args.x0)
     out = write_front_csv(args.out, t, f, args.a, args.g)
     if not args.quiet:

@@ -37,8 +37,9 @@ import numpy as np
 
 from .runlog import cost_columns
 
-from .particles import KIND_FLUID, read_particles, time_series
+from .particles import KIND_FLUID, read_particles, particle_series
 from .common import cli
+from .common.tables import read_table
 from .common.plotting import pyplot
 
 __all__ = [
@@ -72,13 +73,9 @@ def lamb_omega(n, dim, rho_l, rho_g, sigma, R):
 
 def read_lamb_csv(path):
     """Rows of droplet_oscillation_lamb.csv as a list of dicts of floats."""
-    with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
-    names = lines[0].split(",")
-    rows = []
-    for ln in lines[1:]:
-        rows.append({k: float(v) for k, v in zip(names, ln.split(","))})
-    return rows
+    t = read_table(path, ("dim", "n", "rho_ratio", "wt"))
+    names = [k for k in t if k != "comments"]
+    return [dict(zip(names, map(float, row))) for row in zip(*(t[k] for k in names))]
 
 
 def lamb_reference(path, dim, n, rho_ratio):
@@ -308,7 +305,7 @@ def case_signal(case_dir, drop_phase=0, n=2):
     ts, ec, es, ke = [], [], [], []
     R0 = area0 = dx = None
     npart = dim = None
-    for t, path in time_series(case_dir):
+    for t, path in particle_series(case_dir):
         p = read_particles(path)
         fl = p["kind"] == KIND_FLUID
         drop = fl & (p["phase"] == drop_phase)

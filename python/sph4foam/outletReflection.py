@@ -90,7 +90,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .particles import KIND_FLUID, KIND_OUTLET, read_particles, time_series
+from .particles import KIND_FLUID, KIND_OUTLET, read_particles, particle_series
 from .common import cli
 
 __all__ = ["Params", "write_case", "set_pulse", "probe_series", "measure", "run_case", "run", "main"]
@@ -267,7 +267,7 @@ def set_pulse(case, prm: Params) -> dict:
     outlet-buffer particles (layout, ids, attributes untouched). Returns the changes made."""
     import h5py
 
-    series = time_series(case)
+    series = particle_series(case)
     if not series or series[0][0] != 0.0:
         raise RuntimeError(f"{case}: no particle file at time 0 (run sphSetParticles first)")
     path = series[0][1]
@@ -314,7 +314,7 @@ def probe_series(case, prm: Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     """(t, p', n) at the probe: the mean p - pBack of the fluid particles with |x - x_p| < dx
     per written time, and the number of particles averaged."""
     ts, ps, ns = [], [], []
-    for t, path in time_series(case):
+    for t, path in particle_series(case):
         d = read_particles(path)
         x = d["points"][:, 0]
         sel = (d["kind"] == KIND_FLUID) & (np.abs(x - prm.xp) < prm.dx)
@@ -327,7 +327,7 @@ def probe_series(case, prm: Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]
 def initial_peak(case, prm: Params) -> float:
     """Max p' of the fluid particles in the first written time after 0 (the solver's own
     evaluation of the initial state; time 0 holds what set_pulse wrote)."""
-    for t, path in time_series(case):
+    for t, path in particle_series(case):
         if t > 0:
             d = read_particles(path)
             sel = d["kind"] == KIND_FLUID

@@ -80,7 +80,7 @@ _META_KEYS = (
 )
 
 
-class ParticleFileError(InputError, ValueError):
+class ParticleFileError(InputError):
     """The file is not a particle file in the expected VTKHDF layout (or not readable)."""
 
     def __init__(self, path, what: str, fix: str = _FIX):
@@ -138,7 +138,9 @@ def read_particles(path, *, validate: bool = True) -> dict:
     try:
         f = h5py.File(path, "r")
     except OSError as e:   # truncated, corrupt or not HDF5 at all
-        raise ParticleFileError(path, f"not a readable HDF5 file ({e})") from None
+        raise ParticleFileError(path, f"not a readable HDF5 file ({e})",
+                                "truncated or corrupt (a run stopped while writing it?): rerun that time or remove it")\
+            from None
     try:
         with f:
             return _read(f, path, validate)

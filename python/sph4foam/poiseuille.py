@@ -25,8 +25,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .particles import KIND_FLUID, read_particles, time_series
+from .particles import KIND_FLUID, read_particles, particle_series
 from .common import cli
+from .common.tables import read_table
 from .common.plotting import pyplot
 
 __all__ = ["read_series", "analytic_poiseuille", "sph_profile", "compare_case", "main"]
@@ -34,13 +35,11 @@ __all__ = ["read_series", "analytic_poiseuille", "sph_profile", "compare_case", 
 
 def read_series(path) -> tuple[np.ndarray, dict[float, np.ndarray]]:
     """eta and {th: u/u_max} of the Poiseuille columns of the validation CSV."""
-    with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
-    names = lines[0].split(",")
-    values = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    eta = values[:, names.index("eta")]
-    cols = {float(n[4:]): values[:, i] for i, n in enumerate(names) if n.startswith("P_th")}
-    return eta, cols
+    t = read_table(path, ("eta",))
+    cols = {float(n[4:]): v for n, v in t.items() if n.startswith("P_th")}
+    if not cols:
+        raise cli.InputError("no P_th<value> column", path, "give poiseuille_couette_startup_series.csv")
+    return t["eta"], cols
 
 
 def analytic_poiseuille(eta, th, terms: int = 400) -> np.ndarray:
@@ -70,7 +69,7 @@ def sph_profile(path, L: float) -> tuple[np.ndarray, np.ndarray, float]:
 def compare_case(case_dir, eta_ref, series, L, nu, F) -> list[dict]:
     """L2 error per tabulated time for one case."""
     umax = F*L*L/(8*nu)
-    times = time_series(case_dir)
+    times = particle_series(case_dir)
     out = []
     for th, ref in sorted(series.items()):
         t = th*L*L/nu

@@ -64,8 +64,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .particles import KIND_FLUID, read_particles, time_series
+from .particles import KIND_FLUID, read_particles, particle_series
 from .common import cli
+from .common.tables import read_table
 from .common.plotting import pyplot
 
 __all__ = [
@@ -144,11 +145,9 @@ def viscous_exact(x, Oh):
 
 def read_dispersion_csv(path) -> dict[str, np.ndarray]:
     """The validation file's columns by name."""
-    with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
-    names = lines[0].split(",")
-    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    return {n: data[:, i] for i, n in enumerate(names)}
+    t = read_table(path, ("x_kR",))
+    t.pop("comments")
+    return t
 
 
 def reference_curve(table, column):
@@ -273,9 +272,12 @@ def optimum(x, w):
 def read_parameters(case_dir) -> dict[str, float]:
     """Numeric entries 'name value;' of <case>/system/parameters."""
     out = {}
-    text = (Path(case_dir)/"system"/"parameters").read_text()
-    for m in re.finditer(r"^\s*([A-Za-z_]\w*)\s+([-+0-9.eE]+)\s*;", text, re.M):
+    path = Path(case_dir)/"system"/"parameters"
+    for m in re.finditer(r"^\s*([A-Za-z_]\w*)\s+([-+0-9.eE]+)\s*;", path.read_text(), re.M):
         out[m.group(1)] = float(m.group(2))
+    missing = [k for k in ("wavelength", "radius") if k not in out]
+    if missing:
+        raise cli.InputError(f"no numeric entries {missing}", path, "the tutorial's Allrun writes them: rerun it")
     return out
 
 
@@ -284,7 +286,7 @@ def amplitude_series(case_dir, length, liquid="liquid", nbins=None):
     rows = []
     n = 0
     dx = None
-    for t, path in time_series(case_dir):
+    for t, path in particle_series(case_dir):
         p = read_particles(path)
         ph = p["phases"].index(liquid) if liquid in p["phases"] else 0
         fl = (p["kind"] == KIND_FLUID)
@@ -314,6 +316,8 @@ def _write_series(path, s):
 def cmd_compare(args) -> int:
     rho_ratio = args.rho_gas/args.rho
     table = read_dispersion_csv(args.csv) if args.csv else None
+    if table is not None and args.column not in table:
+        raise cli.InputError(f"no column {args.column!r}", args.csv, f"give --column, one of {sorted(table)}")
     cases = []
     for item in args.case:
         label, _, path = item.partition("=")

@@ -42,8 +42,9 @@ import numpy as np
 
 from .runlog import cost_columns
 
-from .particles import KIND_FLUID, read_particles, time_series
+from .particles import KIND_FLUID, read_particles, particle_series
 from .common import cli
+from .common.tables import read_table
 from .common.plotting import pyplot
 
 __all__ = [
@@ -143,15 +144,22 @@ def bubble_spike_from_arrays(points, is_light, H, dx, support=None, x_bubble=0.0
     return crossing_from_top(ys, phb), crossing_from_bottom(ys, phs)
 
 
+def _phase(p, name) -> int:
+    """Index of the phase called name in a particle file (an error naming the file if none)."""
+    if name not in p["phases"]:
+        raise cli.InputError(f"no phase {name!r}", p["path"], f"the phases are {p['phases']}: give --light")
+    return p["phases"].index(name)
+
+
 def track_case(case_dir, H=H_DEFAULT, g=G_DEFAULT, light="light", support_dx=3.0):
     """Per written time: t, t_star, y_bubble/H, y_spike/H and the raw extremes (dict of arrays)."""
     rows = []
     meta = {}
-    for t, path in time_series(case_dir):
+    for t, path in particle_series(case_dir):
         p = read_particles(path)
         fl = p["kind"] == KIND_FLUID
         dx = float(p["dx"])
-        ph = p["phases"].index(light)
+        ph = _phase(p, light)
         pts = p["points"][fl][:, :2]
         is_light = p["phase"][fl] == ph
         yb, ys = bubble_spike_from_arrays(pts, is_light, H, dx, support=support_dx*dx)
@@ -179,11 +187,7 @@ def write_track(path, s):
 
 def read_reference(path):
     """(t_star, y_bubble_over_H, y_spike_over_H) of the validation CSV."""
-    with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
-    names = lines[0].split(",")
-    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    col = {n: data[:, i] for i, n in enumerate(names)}
+    col = read_table(path, ("t_star", "y_bubble_over_H", "y_spike_over_H"))
     return col["t_star"], col["y_bubble_over_H"], col["y_spike_over_H"]
 
 
@@ -297,14 +301,14 @@ def _plot(args, cases, t_ref, yb_ref, ys_ref):
     ax[0].legend(fontsize=7)
     # phase snapshots of the finest case: at t* ~ tmax and at its last time
     c = cases[-1]
-    series = time_series(c["path"])
+    series = particle_series(c["path"])
     tstar = np.array([t for t, _ in series])*math.sqrt(args.g/args.H)
     picks = [int(np.argmin(abs(tstar - args.tmax))), len(series) - 1]
     for a, k in zip(ax[1:], picks):
         p = read_particles(series[k][1])
         fl = p["kind"] == KIND_FLUID
         pts = p["points"][fl]
-        ph = p["phase"][fl] == p["phases"].index(args.light)
+        ph = p["phase"][fl] == _phase(p, args.light)
         dx = float(p["dx"])
         a.scatter(pts[~ph, 0]/args.H, pts[~ph, 1]/args.H, s=max(0.05, 40*(dx/args.H)**2*64), c="tab:red",
                   lw=0, label="heavy")

@@ -10,9 +10,12 @@ its last run summary.
 from __future__ import annotations
 
 import re
+import sys
 from pathlib import Path
 
-__all__ = ["run_cost", "cost_columns"]
+from .common import cli
+
+__all__ = ["run_cost", "cost_columns", "main"]
 
 
 _SUMMARY = re.compile(r"Run summary: (\d+) steps, ([0-9.eE+-]+) particle-steps, ([0-9.eE+-]+) us per "
@@ -49,7 +52,8 @@ def run_cost(case_dir, log_name="log.sphFoam", missing_ok=False) -> dict:
     if out["steps"] is None:
         if missing_ok:
             return out
-        raise ValueError(f"{Path(case_dir) / log_name}: no 'Run summary' line (the run did not finish)")
+        raise cli.InputError("no 'Run summary' line (the run did not finish)", Path(case_dir) / log_name,
+                             "run the case to its end time (or give the log of a finished run)")
     return out
 
 
@@ -58,3 +62,22 @@ def cost_columns(case_dir) -> dict:
     blank ("") where the case has no finished log (e.g. synthetic test data)."""
     c = run_cost(case_dir, missing_ok=True)
     return {k: ("" if c[k] is None else c[k]) for k in ("kernel", "steps", "cpu_s")}
+
+
+@cli.guard
+def main(argv=None) -> int:
+    ap = cli.parser("sph4foam.runlog", __doc__, "What a run cost, from its log.\n\n"
+                    "    python -m sph4foam.runlog CASE [CASE ...] [--log log.sphFoam]")
+    ap.add_argument("case", nargs="+", help="case directories")
+    ap.add_argument("--log", default="log.sphFoam", help="the log's name in each case (default log.sphFoam)")
+    a = ap.parse_args(argv)
+    for case in a.case:
+        if not Path(case).is_dir():
+            raise cli.InputError("no such case directory", case, "give the case directory")
+        c = run_cost(case, a.log)
+        print(f"{case}: " + ", ".join(f"{k} {v}" for k, v in c.items()))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

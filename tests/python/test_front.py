@@ -28,7 +28,7 @@ from sph4foam.particles import KIND_FLUID, KIND_WALL, read_particles, write_part
 
 ROOT = Path(__file__).resolve().parents[2]
 TUTORIAL = ROOT / "tutorials" / "damBreak" / "interFoam"
-EXPERIMENT = Path("/work/shared/validation/dam_break_martin_moyce1952_front.csv")
+EXPERIMENT = ROOT / "tutorials" / "resources" / "validation" / "dam_break_martin_moyce1952_front.csv"
 SQRT2GA = math.sqrt(2 * 9.81 / A_DEFAULT)
 
 

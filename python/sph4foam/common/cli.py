@@ -29,7 +29,7 @@ __all__ = ["InputError", "ArgumentParser", "parser", "guard", "labelled", "EXIT_
 EXIT_INPUT = 2  # bad input or usage (argparse's own code); 1 stays "the check failed"
 
 
-class InputError(Exception):
+class InputError(ValueError):
     """An input the analysis cannot use: what is wrong, the file or directory, how to fix it."""
 
     def __init__(self, what: str, path=None, fix: str | None = None):
