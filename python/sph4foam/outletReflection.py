@@ -128,16 +128,17 @@ class Params:
         for name in ("d1", "d2", "a"):
             v = getattr(self, name)
             if abs(v - round(v)) > 1e-9:
-                raise ValueError(f"{name} = {v}: a whole number of dx")
+                raise cli.InputError(f"{name} = {v} is not a whole number of dx", f"--{name}", "give an integer")
             setattr(self, name, float(round(v)))
         # the windows: the pulse clear of the probe at t = 0, the incident and reflected
         # windows apart, the wall's echo of anything sent left after the reflected window
         for what, ok in (("d1 >= 5 w", self.d1 >= 5*self.w - 1e-9), ("d2 >= 5 w", self.d2 >= 5*self.w - 1e-9),
                          ("d1 >= d2", self.d1 >= self.d2 - 1e-9), ("a >= d2 + 5 w", self.a >= self.d2 + 5*self.w - 1e-9)):
             if not ok:
-                raise ValueError(f"outletReflection needs {what} (d1 {self.d1}, d2 {self.d2}, a {self.a}, w {self.w})")
+                raise cli.InputError(f"outletReflection needs {what}", f"d1 {self.d1}, d2 {self.d2}, a {self.a}, "
+                                     f"w {self.w}", "change --d1, --d2, --a or --w")
         if self.density not in ("summation", "continuity"):
-            raise ValueError(f"density {self.density!r}: summation or continuity")
+            raise cli.InputError(f"density {self.density!r}", "--density", "summation or continuity")
 
     # derived, in metres and seconds
     @property

@@ -70,8 +70,8 @@ def _line(e: BaseException) -> str:
         what = (e.strerror or str(e)).rstrip(".")
         return f"{what} ({where}): check the path and its permissions"
     if isinstance(e, KeyError):
-        return f"missing entry or column {e.args[0] if e.args else e!r} (an input file): check the inputs named above"
-    return f"{e} (an input file): check the inputs named above"
+        return f"missing entry or column {e.args[0] if e.args else e!r}: check the input files and the arguments"
+    return f"{e}: check the input files and the arguments"
 
 
 def guard(main):

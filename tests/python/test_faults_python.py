@@ -1,0 +1,271 @@
+"""Faults of the Python utilities (issue 11, classes 4 and 10): every command line of
+python/sph4foam answers -h with its usage (exit 0), and a bad input (a missing or empty
+directory, a case without times, a file that is not a particle file, a truncated HDF5 file,
+a CSV without its columns, a bad argument) ends with an 'error:' line naming the input and
+exit status 1 or 2, never a traceback; the inputs are left as they were. sameState: a time
+missing in either case, a differing array or an unreadable time is a failure.
+
+Synthetic inputs only (tiny particle files written by sph4foam.particles.write_particles):
+no solver runs.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from faults import assert_unchanged, expect_fatal, expect_ok, run_python, snapshot
+from sphcase import ROOT
+from sph4foam.particles import write_particles
+
+PACKAGE = ROOT / "python" / "sph4foam"
+VALIDATION = ROOT / "tutorials" / "resources" / "validation"
+
+# every module with a command line (test_every_command_line_is_listed keeps this complete)
+MODULES = ["capillaryWave", "channel", "coflow", "damBreak", "droplet", "front", "massflow", "oscillation",
+           "outletReflection", "particles", "poiseuille", "rayleighPlateau", "rayleighTaylor", "runlog",
+           "sameState", "stability"]
+
+TIMES = (0.0, 0.1, 0.2)
+MASSFLOW_HEADER = ("# patch inlet inlet, phase water\n"
+                   "# Time\tin_inlet\tprescribed_inlet\tout_outlet_water\tM_water\tN_water\tbalance_water\n")
+
+
+def _case(case: Path, times=TIMES, rho=1000.0) -> Path:
+    """A 2D case of 36 fluid particles (phases water, light) written at times."""
+    x, y = np.meshgrid(np.arange(6)*0.1, np.arange(6)*0.1)
+    pts = np.column_stack([x.ravel(), y.ravel(), np.zeros(36)])
+    (case / "system").mkdir(parents=True, exist_ok=True)
+    for t in times:
+        write_particles(case / f"{t:g}" / "particles.hdf", pts, {"phase": (pts[:, 1] > 0.25).astype(int),
+                        "rho": np.full(36, rho), "mass": np.full(36, 10.0), "volume": np.full(36, 0.01)},
+                        time=t, phases=("water", "light"), dimension=2, dx=0.1)
+    return case
+
+
+@pytest.fixture(scope="module")
+def inputs(tmp_path_factory):
+    """The faulty inputs, written once: {name: path}."""
+    root = tmp_path_factory.mktemp("inputs")
+    d = {"root": root, "missing": root / "nosuch", "empty": root / "empty"}
+    d["empty"].mkdir()
+    d["notimes"] = root / "notimes"
+    (d["notimes"] / "system").mkdir(parents=True)
+    d["good"] = _case(root / "good")
+    d["partial"] = _case(root / "partial", TIMES[:2])              # a run that stopped early
+    d["early"] = _case(root / "early", TIMES[1:])                  # a time 0 missing on the other side
+    d["differ"] = _case(root / "differ", rho=1000.5)               # one array differs
+    d["hole"] = _case(root / "hole")                               # a time directory without its file
+    (d["hole"] / "0.2" / "particles.hdf").unlink()
+    d["damaged"] = _case(root / "damaged")                         # the last time truncated
+    f = d["damaged"] / "0.2" / "particles.hdf"
+    f.write_bytes(f.read_bytes()[:2000])
+    d["trunc"] = _case(root / "trunc", (0.0,))                     # the only time truncated
+    f = d["trunc"] / "0" / "particles.hdf"
+    f.write_bytes(f.read_bytes()[:2000])
+    d["notvtk"] = root / "notvtk"                                  # HDF5, but not a particle file
+    (d["notvtk"] / "0").mkdir(parents=True)
+    with h5py.File(d["notvtk"] / "0" / "particles.hdf", "w") as h:
+        h["x"] = np.zeros(3)
+    d["text"] = root / "text"                                      # not HDF5 at all
+    (d["text"] / "0").mkdir(parents=True)
+    (d["text"] / "0" / "particles.hdf").write_text("particles\n")
+    d["nokind"] = _case(root / "nokind", (0.0,))                   # a particle file without 'kind'
+    with h5py.File(d["nokind"] / "0" / "particles.hdf", "r+") as h:
+        del h["VTKHDF/PointData/kind"]
+    d["badindex"] = _case(root / "badindex", (0.0,))
+    (d["badindex"] / "particles.hdf.series").write_text("{ not json")
+    d["csv"] = root / "columns.csv"                                # a CSV without the needed columns
+    d["csv"].write_text("# a table\nfoo,bar\n1,2\n")
+    d["nan_csv"] = root / "nan.csv"                                # a value that is not a number
+    d["nan_csv"].write_text("t,T,Z_over_a\n0,0,1\n0.1,x,1.2\n")
+    d["short_csv"] = root / "short.csv"                            # a row too short
+    d["short_csv"].write_text("t,T,Z_over_a\n0,0,1\n0.1,0.5\n")
+    d["front_csv"] = root / "front.csv"
+    d["front_csv"].write_text("t,T,Z_over_a\n0,0,1\n0.1,0.5,1.2\n0.2,1,1.5\n")
+    d["flow"] = root / "flow"                                      # a massFlow.dat cut in a row
+    (d["flow"] / "postProcessing" / "massFlow" / "0").mkdir(parents=True)
+    (d["flow"] / "postProcessing" / "massFlow" / "0" / "massFlow.dat").write_text(
+        MASSFLOW_HEADER + "0.1\t1\t1\t1\t5\t10\t0\n0.2\t1\t1\n")
+    d["flowok"] = root / "flowok"
+    (d["flowok"] / "postProcessing" / "massFlow" / "0").mkdir(parents=True)
+    (d["flowok"] / "postProcessing" / "massFlow" / "0" / "massFlow.dat").write_text(
+        MASSFLOW_HEADER + "0.1\t1\t1\t1\t5\t10\t0\n0.2\t1\t1\t1\t5\t10\t0\n")
+    d["unfinished"] = root / "unfinished"
+    d["unfinished"].mkdir()
+    (d["unfinished"] / "log.sphFoam").write_text("Time = 0.1\nExecutionTime = 1 s  ClockTime = 1 s\n")
+    d["noparams"] = _case(root / "noparams", (0.0,))
+    (d["noparams"] / "system" / "parameters").write_text("wavelength 1;\namplitude 0.1;\n")
+    d["file"] = root / "afile"
+    d["file"].write_text("not a directory\n")
+    return d
+
+
+# (module, arguments, what the error line names); {name} is an input path
+FAULTS = {
+    # rayleighTaylor
+    "rt-track-missing": ("rayleighTaylor", "track {missing}", ["{missing}", "no such case"]),
+    "rt-track-empty": ("rayleighTaylor", "track {empty}", ["{empty}", "no particle files"]),
+    "rt-track-notimes": ("rayleighTaylor", "track {notimes}", ["{notimes}", "no particle files"]),
+    "rt-track-notvtk": ("rayleighTaylor", "track {notvtk}", ["{notvtk}/0/particles.hdf", "VTKHDF"]),
+    "rt-track-trunc": ("rayleighTaylor", "track {trunc}", ["{trunc}/0/particles.hdf", "truncated"]),
+    "rt-track-text": ("rayleighTaylor", "track {text}", ["{text}/0/particles.hdf", "HDF5"]),
+    "rt-track-phase": ("rayleighTaylor", "track {good} --light oil", ["{good}/0/particles.hdf", "oil"]),
+    "rt-track-nokind": ("rayleighTaylor", "track {nokind}", ["{nokind}/0/particles.hdf", "kind"]),
+    "rt-compare-csv": ("rayleighTaylor", "compare --case N={good} --reference {csv}", ["{csv}", "t_star"]),
+    "rt-compare-label": ("rayleighTaylor", "compare --case {good} --reference {csv}", ["LABEL=DIR"]),
+    "rt-H": ("rayleighTaylor", "track {good} --H high", ["--H", "high"]),
+    # front
+    "front-sph-missing": ("front", "sph {missing}", ["{missing}", "no such case"]),
+    "front-sph-empty": ("front", "sph {empty}", ["{empty}", "no particle files"]),
+    "front-sph-trunc": ("front", "sph {trunc}", ["{trunc}/0/particles.hdf"]),
+    "front-sph-phase": ("front", "sph {good} --phase oil", ["{good}/0/particles.hdf", "oil"]),
+    "front-sph-index": ("front", "sph {badindex}", ["{badindex}/particles.hdf.series", "index"]),
+    "front-vof-empty": ("front", "vof {empty}", ["{empty}", "alpha.water"]),
+    "front-file": ("front", "sph {file}", ["{file}", "not a directory"]),
+    "front-radius": ("front", "sph {good} --radius wide", ["--radius", "wide"]),
+    # damBreak
+    "dam-experiment-columns": ("damBreak", "compare --experiment {csv} --series s={front_csv}", ["{csv}", "T_MM"]),
+    "dam-experiment-missing": ("damBreak", "compare --experiment {missing}.csv --series s={front_csv}",
+                               ["{missing}.csv", "no such file"]),
+    "dam-series-columns": ("damBreak", "compare --series s={csv}", ["{csv}", "Z_over_a"]),
+    "dam-series-nan": ("damBreak", "compare --series s={nan_csv}", ["{nan_csv}", "line 3"]),
+    "dam-series-short": ("damBreak", "compare --series s={short_csv}", ["{short_csv}", "line 3"]),
+    "dam-series-label": ("damBreak", "compare --series {front_csv}", ["label=path"]),
+    # channel, coflow, massflow
+    "channel-missing": ("channel", "compare --case {missing}", ["{missing}", "no such case"]),
+    "channel-empty": ("channel", "compare --case {empty}", ["{empty}", "no particle files"]),
+    "channel-window": ("channel", "compare --case {good} --t0 5 --t1 6", ["{good}", "no written time"]),
+    "channel-t0": ("channel", "compare --case {good} --t0 late", ["--t0", "late"]),
+    "coflow-missing": ("coflow", "compare --case {missing} --t0 0 --t1 1", ["{missing}", "no such case"]),
+    "coflow-flow": ("coflow", "compare --case {flow} --t0 0 --t1 1", ["massFlow.dat", "line 4"]),
+    "massflow-missing": ("massflow", "{missing}", ["{missing}", "no such case"]),
+    "massflow-empty": ("massflow", "{empty}", ["{empty}/postProcessing/massFlow", "openBoundaryFlux"]),
+    "massflow-cut": ("massflow", "{flow}", ["{flow}/postProcessing/massFlow/0/massFlow.dat", "line 4"]),
+    "massflow-window": ("massflow", "{flowok} --t0 5 --t1 6", ["postProcessing/massFlow", "--t0"]),
+    # runlog, particles
+    "runlog-missing": ("runlog", "{missing}", ["{missing}", "no such case"]),
+    "runlog-nolog": ("runlog", "{empty}", ["{empty}/log.sphFoam"]),
+    "runlog-unfinished": ("runlog", "{unfinished}", ["{unfinished}/log.sphFoam", "Run summary"]),
+    "particles-missing": ("particles", "{missing}", ["{missing}"]),
+    "particles-notvtk": ("particles", "{notvtk}/0/particles.hdf", ["{notvtk}/0/particles.hdf", "VTKHDF"]),
+    "particles-trunc": ("particles", "{trunc}/0/particles.hdf", ["{trunc}/0/particles.hdf", "truncated"]),
+    "particles-text": ("particles", "{text}/0/particles.hdf", ["{text}/0/particles.hdf", "HDF5"]),
+    "particles-hole": ("particles", "{hole}", ["{hole}", "0.2/particles.hdf"]),
+    "particles-nokind": ("particles", "{nokind}", ["{nokind}/0/particles.hdf", "kind"]),
+    # droplet, poiseuille, capillaryWave, oscillation, rayleighPlateau
+    "droplet-empty": ("droplet", "laplace --case N={empty} --sigma 1 --mu 1", ["{empty}", "no particle files"]),
+    "droplet-trunc": ("droplet", "laplace --case N={trunc} --sigma 1 --mu 1", ["{trunc}/0/particles.hdf"]),
+    "droplet-sigma": ("droplet", "laplace --case N={good} --sigma strong --mu 1", ["--sigma", "strong"]),
+    "poiseuille-csv": ("poiseuille", "compare --csv {csv} --case N={good}", ["{csv}", "eta"]),
+    "poiseuille-csv-missing": ("poiseuille", "compare --csv {missing}.csv --case N={good}", ["{missing}.csv"]),
+    "poiseuille-case": ("poiseuille", "compare --csv {validation}/poiseuille_couette_startup_series.csv "
+                        "--case N={missing}", ["{missing}", "no such case"]),
+    "capillary-csv": ("capillaryWave", "compare --csv {csv} --case N={good}", ["{csv}", "tau"]),
+    "capillary-case": ("capillaryWave", "compare --csv {validation}/capillary_wave_prosperetti.csv "
+                       "--case N={notimes}", ["{notimes}", "no particle files"]),
+    "capillary-perturb-empty": ("capillaryWave", "perturb {empty} --amplitude 0.01", ["{empty}/0/particles.hdf"]),
+    "capillary-perturb-trunc": ("capillaryWave", "perturb {trunc} --amplitude 0.01",
+                                ["{trunc}/0/particles.hdf", "truncated"]),
+    "oscillation-case": ("oscillation", "frequency --case N={empty} --sigma 1 --nu 0.1", ["{empty}"]),
+    "oscillation-csv": ("oscillation", "frequency --case N={good} --sigma 1 --nu 0.1 --csv {csv}", ["{csv}", "dim"]),
+    "oscillation-nocase": ("oscillation", "frequency --sigma 1 --nu 0.1", ["--case", "required"]),
+    "plateau-params": ("rayleighPlateau", "compare --case N={empty} --sigma 1 --rho 1 --rho-gas 0.1 --mu 0.1",
+                       ["{empty}/system/parameters"]),
+    "plateau-params-entries": ("rayleighPlateau", "compare --case N={noparams} --sigma 1 --rho 1 --rho-gas 0.1 "
+                               "--mu 0.1", ["{noparams}/system/parameters", "radius"]),
+    "plateau-csv": ("rayleighPlateau", "compare --case N={good} --sigma 1 --rho 1 --rho-gas 0.1 --mu 0.1 --csv {csv}",
+                    ["{csv}", "x_kR"]),
+    "plateau-column": ("rayleighPlateau", "compare --case N={noparams} --sigma 1 --rho 1 --rho-gas 0.1 --mu 0.1 "
+                       "--csv {validation}/rayleigh_plateau_dispersion.csv --column nosuch",
+                       ["rayleigh_plateau_dispersion.csv", "nosuch"]),
+    # outletReflection, stability: argument values (nothing is built or run)
+    "outlet-d1": ("outletReflection", "run --dir {root}/outlet --d1 20.5", ["--d1", "whole number"]),
+    "outlet-window": ("outletReflection", "run --dir {root}/outlet --d2 5", ["d2 5.0", "d2 >= 5 w"]),
+    "outlet-dir": ("outletReflection", "run --dir {file}", ["{file}"]),
+    "outlet-density": ("outletReflection", "run --dir {root}/outlet --density thick", ["--density", "thick"]),
+    "stability-variant": ("stability", "--list --variants nosuch", ["nosuch", "reference"]),
+    "stability-n": ("stability", "--list --n many", ["--n", "many"]),
+    # sameState (class 4): nothing silently skipped
+    "same-missing": ("sameState", "{missing} {good}", ["{missing}", "no such case"]),
+    "same-empty": ("sameState", "{good} {empty}", ["{empty}", "no particle files"]),
+    "same-partial": ("sameState", "{good} {partial} --times all", ["missing ({partial})", "0.2"]),
+    "same-partial-reversed": ("sameState", "{partial} {good}", ["missing ({partial})", "0.2"]),
+    "same-early": ("sameState", "{good} {early}", ["[0.0] missing ({early})"]),
+    "same-latest": ("sameState", "{good} {partial} --times latest", ["missing ({partial})", "0.2"]),
+    "same-list": ("sameState", "{good} {partial} --times 0.1,0.2", ["missing ({partial})", "0.2"]),
+    "same-differ": ("sameState", "{good} {differ}", ["{differ}", "DIFFERENT", "rho"]),
+    "same-damaged": ("sameState", "{good} {damaged}", ["{damaged}/0.2/particles.hdf", "truncated"]),
+    "same-hole": ("sameState", "{good} {hole}", ["{hole}", "0.2/particles.hdf"]),
+    "same-notvtk": ("sameState", "{notvtk} {notvtk}", ["{notvtk}/0/particles.hdf", "VTKHDF"]),
+    "same-times": ("sameState", "{good} {good} --times 0,soon", ["--times", "soon"]),
+    "same-rtol": ("sameState", "{good} {good} --rtol -1", ["--rtol"]),
+}
+
+
+def _fill(text: str, d: dict) -> str:
+    return text.format(validation=VALIDATION, **d)
+
+
+@pytest.mark.parametrize("module", MODULES)
+def test_help(module):
+    res = expect_ok(run_python(module, "-h"))
+    assert f"usage: python -m sph4foam.{module}" in res.out, res.tail()
+
+
+@pytest.mark.parametrize("name", list(FAULTS))
+def test_fault(name, inputs, tmp_path):
+    module, args, needles = FAULTS[name]
+    before = snapshot(inputs["root"])
+    res = run_python(module, *_fill(args, inputs).split(), cwd=tmp_path)
+    needles = [_fill(n, inputs) for n in needles]
+    expect_fatal(res, *needles, fatal="error:")
+    assert res.returncode in (1, 2), res.tail()
+    # one line says it: 'error:', then the input that is wrong
+    errors = [ln for ln in res.out.splitlines() if "error:" in ln]
+    assert any(needles[0].lower() in ln.lower() for ln in errors), f"no error line names {needles[0]}\n{res.tail()}"
+    assert_unchanged(inputs["root"], before)
+
+
+def test_same_state_agrees(inputs):
+    """The good path: a case against itself, every time, bit for bit."""
+    res = expect_ok(run_python("sameState", str(inputs["good"]), str(inputs["good"])))
+    assert res.out.count("the same bit for bit") == len(TIMES), res.tail()
+
+
+def test_cli_good_paths(inputs, tmp_path):
+    """The new command lines do their job on good inputs."""
+    res = expect_ok(run_python("particles", str(inputs["good"]), "--arrays"))
+    assert res.out.count("36 particles") == len(TIMES) and "rho" in res.out, res.tail()
+    res = expect_ok(run_python("massflow", str(inputs["flowok"]), "--tolerance", "0.01"))
+    assert "imbalance 0.00e+00" in res.out, res.tail()
+
+
+def test_every_command_line_is_listed():
+    """A module with a main has its -h and fault cases here."""
+    found = sorted(p.stem for p in PACKAGE.glob("*.py") if re.search(r"^def main\(", p.read_text(), re.M))
+    assert found == sorted(MODULES)
+    for m in found:
+        text = (PACKAGE / f"{m}.py").read_text()
+        assert "@cli.guard\ndef main(" in text, f"{m}.main is not wrapped by the shared guard (common/cli.py)"
+
+
+def test_no_default_outside_the_repository():
+    """Defaults resolve inside the repository: no absolute /work path, no ../shared."""
+    bad = []
+    for p in [*PACKAGE.rglob("*.py"), ROOT / "bin" / "sphBenchmark", ROOT / "bin" / "sphScaling",
+              *ROOT.glob("tutorials/**/Allrun"), *ROOT.glob("tests/python/*.py")]:
+        if p.name == Path(__file__).name:
+            continue
+        for n, line in enumerate(p.read_text().splitlines(), 1):
+            if re.search(r"(?<![\w.])/work/|\.\./shared|\.\./\.\./shared", line):
+                bad.append(f"{p.relative_to(ROOT)}:{n}: {line.strip()}")
+    assert not bad, "\n".join(bad)
+    from sph4foam import damBreak
+    assert Path(damBreak.DEFAULT_EXPERIMENT).is_file()
+    assert Path(damBreak.DEFAULT_EXPERIMENT).resolve().is_relative_to(ROOT.resolve())
