@@ -12,10 +12,16 @@ front
 damBreak
     Comparison of front curves with Martin & Moyce (1952).
     Command line: ``python -m sph4foam.damBreak compare ...``.
+common
+    The layer the analysis modules share: the command line (``common.cli``: parser,
+    the main guard that turns a bad input into one ``error: <what> (<path>): <fix>``
+    line and exit status 2, ``InputError``), validation tables (``common.tables``)
+    and figures (``common.plotting``).
+
+Every module with a command line answers ``python -m sph4foam.<module> -h``.
 """
 
 __version__ = "0.1.0"
-
 
 
 def __getattr__(name):

@@ -117,7 +117,7 @@ def sph_front(
     dx = dx if dx is not None else data.get("dx")
     if radius is None:
         if not dx:
-            raise ValueError("no dx in the file: give radius or dx")
+            raise cli.InputError("no dx", data.get("path"), "give --radius or --dx")
         radius = 2.0 * dx
     iphase = _phase_index(list(data.get("phases") or []), phase, data.get("path"))
     n = data["points"].shape[0]
