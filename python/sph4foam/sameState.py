@@ -90,7 +90,7 @@ def main(argv=None) -> int:
             want = [round(float(t), 12) for t in args.times.split(",")]
         except ValueError:
             ap.error(f"argument --times: {args.times!r} is not all, latest or a list of times T1,T2")
-    bad = 0
+    bad = errors = 0
     what = "bit for bit" if args.rtol == 0 else f"within rtol {args.rtol:g}"
     for t in want:
         if t not in ta or t not in tb:
@@ -100,7 +100,7 @@ def main(argv=None) -> int:
             n = read_particles(ta[t], validate=False)["n_points"]
         except cli.InputError as e:   # a damaged file of one time: reported, the others compared
             print(f"time {t:g}: error: {e}", file=sys.stderr)
-            bad += 1
+            errors += 1
             continue
         print(f"time {t:g}: {n} particles, " + (f"the same {what}" if not d else "DIFFERENT: " + "; ".join(d)))
         bad += bool(d)
@@ -109,11 +109,11 @@ def main(argv=None) -> int:
         if missing:
             print(f"error: times {[float(f'{t:g}') for t in missing]} missing ({case}): the cases must hold the "
                   f"same times (rerun it, or compare a list with --times)", file=sys.stderr)
-            bad += 1
-    if bad:
-        print(f"error: the states differ or could not be compared ({args.a} vs {args.b}): see the lines above",
+            errors += 1
+    if bad and not errors:   # the differences were printed as results: one error line says so
+        print(f"error: {bad} of {len(want)} times differ ({args.b} against {args.a}): see the lines above",
               file=sys.stderr)
-    return 1 if bad else 0
+    return 1 if bad or errors else 0
 
 
 if __name__ == "__main__":
