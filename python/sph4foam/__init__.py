@@ -12,10 +12,25 @@ front
 damBreak
     Comparison of front curves with Martin & Moyce (1952).
     Command line: ``python -m sph4foam.damBreak compare ...``.
+common
+    The layer the analysis modules share: the command line (``common.cli``: parser,
+    the main guard that turns a bad input into one ``error: <what> (<path>): <fix>``
+    line and exit status 2, ``InputError``), validation tables (``common.tables``)
+    and figures (``common.plotting``).
+
+Every module with a command line answers ``python -m sph4foam.<module> -h``.
 """
 
 __version__ = "0.1.0"
 
-from .particles import read_particles, time_series  # noqa: F401
+
+def __getattr__(name):
+    # lazily: `python -m sph4foam.particles` must not find the module imported already
+    if name in ("read_particles", "time_series"):
+        from . import particles
+
+        return getattr(particles, name)
+    raise AttributeError(f"module 'sph4foam' has no attribute {name!r}")
+
 
 __all__ = ["read_particles", "time_series", "__version__"]

@@ -30,7 +30,6 @@ Command line::
 
 from __future__ import annotations
 
-import argparse
 import csv
 import sys
 from pathlib import Path
@@ -38,7 +37,9 @@ from pathlib import Path
 import numpy as np
 
 from .massflow import mass_failures, phase_rates, read_mass_flow
-from .particles import KIND_FLUID, read_particles, time_series
+from .particles import KIND_FLUID, read_particles, particle_series
+from .common import cli
+from .common.plotting import pyplot
 
 __all__ = ["profile", "mass_figures", "main"]
 
@@ -49,7 +50,7 @@ def profile(case_dir, x_probe: float, t0: float, t1: float, b: float, Ubar: floa
     sums = None
     counts = None
     edges = None
-    for t, path in time_series(case_dir):
+    for t, path in particle_series(case_dir):
         if t < t0 - 1e-12 or t > t1 + 1e-12:
             continue
         d = read_particles(path)
@@ -73,7 +74,7 @@ def profile(case_dir, x_probe: float, t0: float, t1: float, b: float, Ubar: floa
         np.add.at(ysum, rows[ok], ys)
         np.add.at(counts, rows[ok], 1)
     if edges is None:
-        raise SystemExit(f"{case_dir}: no written time in [{t0}, {t1}]")
+        raise cli.InputError(f"no written time in [{t0}, {t1}]", case_dir, "give --t0/--t1 within the written times")
     with np.errstate(invalid="ignore"):
         return ysum / counts, sums / counts, dsum / counts, counts
 
@@ -120,9 +121,7 @@ def cmd_compare(a) -> int:
             w.writerow(["profile_error"] + list(m))
             w.writerow([f"{e:.6g}"] + [f"{v:.6g}" for v in m.values()])
     if a.out_png:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
         fig, ax = plt.subplots(figsize=(5, 4))
         yy = np.linspace(0, 2 * a.b, 200)
         ax.plot(exact(yy, a.Ubar, a.b) / a.Ubar, yy / (2 * a.b), "k-", label="Poiseuille, same flow rate")
@@ -144,8 +143,9 @@ def cmd_compare(a) -> int:
     return 0 if ok else 1
 
 
+@cli.guard
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m sph4foam.channel", description=__doc__.split("\n")[0])
+    p = cli.parser("sph4foam.channel", __doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("compare", help="profile and mass flow of a channelInletOutlet case")
     c.add_argument("--case", required=True)

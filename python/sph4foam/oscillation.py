@@ -29,7 +29,6 @@ status is 0 unless the analysis itself fails.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import sys
@@ -38,7 +37,10 @@ import numpy as np
 
 from .runlog import cost_columns
 
-from .particles import KIND_FLUID, read_particles, time_series
+from .particles import KIND_FLUID, read_particles, particle_series
+from .common import cli
+from .common.tables import read_table
+from .common.plotting import pyplot
 
 __all__ = [
     "lamb_omega",
@@ -71,13 +73,9 @@ def lamb_omega(n, dim, rho_l, rho_g, sigma, R):
 
 def read_lamb_csv(path):
     """Rows of droplet_oscillation_lamb.csv as a list of dicts of floats."""
-    with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
-    names = lines[0].split(",")
-    rows = []
-    for ln in lines[1:]:
-        rows.append({k: float(v) for k, v in zip(names, ln.split(","))})
-    return rows
+    t = read_table(path, ("dim", "n", "rho_ratio", "wt"))
+    names = [k for k in t if k != "comments"]
+    return [dict(zip(names, map(float, row))) for row in zip(*(t[k] for k in names))]
 
 
 def lamb_reference(path, dim, n, rho_ratio):
@@ -307,7 +305,7 @@ def case_signal(case_dir, drop_phase=0, n=2):
     ts, ec, es, ke = [], [], [], []
     R0 = area0 = dx = None
     npart = dim = None
-    for t, path in time_series(case_dir):
+    for t, path in particle_series(case_dir):
         p = read_particles(path)
         fl = p["kind"] == KIND_FLUID
         drop = fl & (p["phase"] == drop_phase)
@@ -420,9 +418,7 @@ def cmd_frequency(args) -> int:
 
 
 def _plot(rows, args, wt_ref):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     for r in rows:
@@ -461,12 +457,12 @@ def _plot(rows, args, wt_ref):
     fig.savefig(args.out_png, dpi=120)
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.oscillation", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.oscillation", __doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("frequency")
-    c.add_argument("--case", action="append", required=True, help="label=case_dir (coarse to fine)")
+    c.add_argument("--case", action="append", required=True, type=cli.labelled, help="label=case_dir (coarse to fine)")
     c.add_argument("--sigma", type=float, required=True)
     c.add_argument("--rho-l", type=float, default=1.0)
     c.add_argument("--rho-ratio", type=float, default=1.0, help="rho_gas/rho_liquid")

@@ -78,7 +78,6 @@ d1 = d2 = 20 dx, a = 40 dx (80 dx of fluid, 800 particles, 320 steps).
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import os
@@ -91,7 +90,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .particles import KIND_FLUID, KIND_OUTLET, read_particles, time_series
+from .particles import KIND_FLUID, KIND_OUTLET, read_particles, particle_series
+from .common import cli
 
 __all__ = ["Params", "write_case", "set_pulse", "probe_series", "measure", "run_case", "run", "main"]
 
@@ -128,16 +128,17 @@ class Params:
         for name in ("d1", "d2", "a"):
             v = getattr(self, name)
             if abs(v - round(v)) > 1e-9:
-                raise ValueError(f"{name} = {v}: a whole number of dx")
+                raise cli.InputError(f"{name} = {v} is not a whole number of dx", f"--{name}", "give an integer")
             setattr(self, name, float(round(v)))
         # the windows: the pulse clear of the probe at t = 0, the incident and reflected
         # windows apart, the wall's echo of anything sent left after the reflected window
         for what, ok in (("d1 >= 5 w", self.d1 >= 5*self.w - 1e-9), ("d2 >= 5 w", self.d2 >= 5*self.w - 1e-9),
                          ("d1 >= d2", self.d1 >= self.d2 - 1e-9), ("a >= d2 + 5 w", self.a >= self.d2 + 5*self.w - 1e-9)):
             if not ok:
-                raise ValueError(f"outletReflection needs {what} (d1 {self.d1}, d2 {self.d2}, a {self.a}, w {self.w})")
+                raise cli.InputError(f"outletReflection needs {what}", f"d1 {self.d1}, d2 {self.d2}, a {self.a}, "
+                                     f"w {self.w}", "change --d1, --d2, --a or --w")
         if self.density not in ("summation", "continuity"):
-            raise ValueError(f"density {self.density!r}: summation or continuity")
+            raise cli.InputError(f"density {self.density!r}", "--density", "summation or continuity")
 
     # derived, in metres and seconds
     @property
@@ -267,7 +268,7 @@ def set_pulse(case, prm: Params) -> dict:
     outlet-buffer particles (layout, ids, attributes untouched). Returns the changes made."""
     import h5py
 
-    series = time_series(case)
+    series = particle_series(case)
     if not series or series[0][0] != 0.0:
         raise RuntimeError(f"{case}: no particle file at time 0 (run sphSetParticles first)")
     path = series[0][1]
@@ -314,7 +315,7 @@ def probe_series(case, prm: Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     """(t, p', n) at the probe: the mean p - pBack of the fluid particles with |x - x_p| < dx
     per written time, and the number of particles averaged."""
     ts, ps, ns = [], [], []
-    for t, path in time_series(case):
+    for t, path in particle_series(case):
         d = read_particles(path)
         x = d["points"][:, 0]
         sel = (d["kind"] == KIND_FLUID) & (np.abs(x - prm.xp) < prm.dx)
@@ -327,7 +328,7 @@ def probe_series(case, prm: Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]
 def initial_peak(case, prm: Params) -> float:
     """Max p' of the fluid particles in the first written time after 0 (the solver's own
     evaluation of the initial state; time 0 holds what set_pulse wrote)."""
-    for t, path in time_series(case):
+    for t, path in particle_series(case):
         if t > 0:
             d = read_particles(path)
             sel = d["kind"] == KIND_FLUID
@@ -440,9 +441,9 @@ def run(directory, treatments=TREATMENTS, prm: Params | None = None, csv_path=No
     return rows
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.outletReflection", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.outletReflection", __doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="build, run and measure the duct case per treatment")
     r.add_argument("--dir", required=True)

@@ -18,7 +18,6 @@ resolutions. Command line::
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import sys
@@ -26,20 +25,21 @@ from pathlib import Path
 
 import numpy as np
 
-from .particles import KIND_FLUID, read_particles, time_series
+from .particles import KIND_FLUID, read_particles, particle_series
+from .common import cli
+from .common.tables import read_table
+from .common.plotting import pyplot
 
 __all__ = ["read_series", "analytic_poiseuille", "sph_profile", "compare_case", "main"]
 
 
 def read_series(path) -> tuple[np.ndarray, dict[float, np.ndarray]]:
     """eta and {th: u/u_max} of the Poiseuille columns of the validation CSV."""
-    with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
-    names = lines[0].split(",")
-    values = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    eta = values[:, names.index("eta")]
-    cols = {float(n[4:]): values[:, i] for i, n in enumerate(names) if n.startswith("P_th")}
-    return eta, cols
+    t = read_table(path, ("eta",))
+    cols = {float(n[4:]): v for n, v in t.items() if n.startswith("P_th")}
+    if not cols:
+        raise cli.InputError("no P_th<value> column", path, "give poiseuille_couette_startup_series.csv")
+    return t["eta"], cols
 
 
 def analytic_poiseuille(eta, th, terms: int = 400) -> np.ndarray:
@@ -69,7 +69,7 @@ def sph_profile(path, L: float) -> tuple[np.ndarray, np.ndarray, float]:
 def compare_case(case_dir, eta_ref, series, L, nu, F) -> list[dict]:
     """L2 error per tabulated time for one case."""
     umax = F*L*L/(8*nu)
-    times = time_series(case_dir)
+    times = particle_series(case_dir)
     out = []
     for th, ref in sorted(series.items()):
         t = th*L*L/nu
@@ -130,9 +130,7 @@ def cmd_compare(args) -> int:
             w.writerow(header)
             w.writerows(rows)
     if args.out_png:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
         fig, ax = plt.subplots(figsize=(7, 5))
         fine = np.linspace(0, 1, 201)
         for th in ths:
@@ -162,13 +160,13 @@ def cmd_compare(args) -> int:
     return 0
 
 
+@cli.guard
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sph4foam.poiseuille", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser("sph4foam.poiseuille", __doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("compare", help="L2 error against the tabulated series")
     c.add_argument("--csv", required=True)
-    c.add_argument("--case", action="append", required=True, help="label=case_dir (coarse to fine)")
+    c.add_argument("--case", action="append", required=True, type=cli.labelled, help="label=case_dir (coarse to fine)")
     c.add_argument("--L", type=float, default=1e-3)
     c.add_argument("--nu", type=float, default=1e-6)
     c.add_argument("--F", type=float, default=2e-4)
