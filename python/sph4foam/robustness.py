@@ -18,7 +18,6 @@ Exit code 0 when robust, 1 when a variant failed or the spread exceeds ``--toler
 
 from __future__ import annotations
 
-import argparse
 import os
 import re
 import shutil
@@ -30,6 +29,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from .common import cli
 from .damBreak import compare_series, read_experiment, summary
 from .front import A_DEFAULT, dimensionless_time, sph_front_series
 
@@ -123,9 +123,8 @@ def run_variant(template: Path, start: Path, work: Path, v: Variant, phase: str,
     return out
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m sph4foam.robustness", description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+def _parser() -> cli.ArgumentParser:
+    p = cli.parser("sph4foam.robustness", __doc__)
     p.add_argument("case", type=Path, help="an SPH case (system/, constant/; 0/ is made by sphSetParticles)")
     p.add_argument("--work", type=Path, required=True, help="scratch folder for the variants")
     p.add_argument("--build", action="append", default=[], metavar="NAME=DIR",
@@ -142,23 +141,21 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+@cli.guard
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     template = args.case.resolve()
     if not (template / "system/controlDict").is_file():
-        print(f"error: {template} is not a case (no system/controlDict)", file=sys.stderr)
-        return 2
+        raise cli.InputError("not a case: no system/controlDict", template, "give a case directory")
     if not args.experiment.is_file():
-        print(f"error: experiment data {args.experiment} not found: give --experiment", file=sys.stderr)
-        return 2
+        raise cli.InputError("experiment data not found", args.experiment, "give --experiment")
     builds = {}
     for item in args.build or [f"native={ROOT / 'build'}"]:
         name, _, d = item.partition("=")
         b = Path(d).resolve()
         if not (b / "bin/sphFoam").is_file():
-            print(f"error: {b}/bin/sphFoam missing (--build {item}): build it first, e.g. "
-                  f"cmake -S . -B {d} -G Ninja -DSPH_NATIVE=OFF && ninja -C {d}", file=sys.stderr)
-            return 2
+            raise cli.InputError("no bin/sphFoam in the build", b,
+                                 f"build it first: cmake -S . -B {d} -G Ninja -DSPH_NATIVE=OFF && ninja -C {d}")
         builds[name] = b
     experiment = read_experiment(args.experiment)
     work = args.work.resolve()
@@ -174,8 +171,7 @@ def main(argv=None) -> int:
                           env=dict(os.environ, WM_PROJECT_DIR=os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam")))
     if proc.returncode != 0:
         print(proc.stdout[-2000:] + proc.stderr[-2000:], file=sys.stderr)
-        print(f"error: sphSetParticles failed on {setup}", file=sys.stderr)
-        return 1
+        raise cli.InputError("sphSetParticles failed", setup, "see its output above")
     start = setup / "0/particles.hdf"
     variants = [Variant(f"{b}-t{t}", builds[b], t, 0.0) for b in builds for t in args.threads]
     if args.perturb > 0:

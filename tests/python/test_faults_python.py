@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from faults import assert_unchanged, expect_fatal, expect_ok, run_python, snapshot
-from sphcase import ROOT
+from sphcase import ROOT, TUTORIALS
 from sph4foam.particles import write_particles
 
 PACKAGE = ROOT / "python" / "sph4foam"
@@ -29,9 +29,10 @@ VALIDATION = ROOT / "tutorials" / "resources" / "validation"
 # every module with a command line (test_every_command_line_is_listed keeps this complete)
 MODULES = ["capillaryWave", "channel", "coflow", "damBreak", "droplet", "front", "massflow", "oscillation",
            "outletReflection", "particles", "poiseuille", "rayleighPlateau", "rayleighTaylor", "runlog",
-           "sameState", "stability"]
+           "robustness", "sameState", "stability"]
 
 TIMES = (0.0, 0.1, 0.2)
+DAMBREAK = TUTORIALS / "damBreak" / "freeSurface"   # a real case, only read
 MASSFLOW_HEADER = ("# patch inlet inlet, phase water\n"
                    "# Time\tin_inlet\tprescribed_inlet\tout_outlet_water\tM_water\tN_water\tbalance_water\n")
 
@@ -120,6 +121,12 @@ FAULTS = {
     "rt-compare-csv": ("rayleighTaylor", "compare --case N={good} --reference {csv}", ["{csv}", "t_star"]),
     "rt-compare-label": ("rayleighTaylor", "compare --case {good} --reference {csv}", ["LABEL=DIR"]),
     "rt-H": ("rayleighTaylor", "track {good} --H high", ["--H", "high"]),
+    # robustness
+    "robust-missing": ("robustness", "{missing} --work {missing}_w", ["{missing}", "no system/controlDict"]),
+    "robust-empty": ("robustness", "{empty} --work {missing}_w", ["{empty}", "not a case"]),
+    "robust-build": ("robustness", f"{DAMBREAK} --work {{missing}}_w --build x={{empty}}", ["{empty}", "bin/sphFoam"]),
+    "robust-experiment": ("robustness", f"{DAMBREAK} --work {{missing}}_w --experiment {{missing}}.csv",
+                          ["{missing}.csv", "experiment"]),
     # front
     "front-sph-missing": ("front", "sph {missing}", ["{missing}", "no such case"]),
     "front-sph-empty": ("front", "sph {empty}", ["{empty}", "no particle files"]),
