@@ -13,6 +13,7 @@ add_library(sphModels SHARED
     solver/sphModel.C
     solver/sphSolver.C
     io/particleIO.C
+    io/restartChecks.C
     timeIntegration/runTime.C
     setup/latticeFill.C
     functionObjects/functionObject.C

@@ -19,6 +19,7 @@ Description
 #include "error.H"
 #include "functionObject.H"
 #include "particleIO.H"
+#include "restartChecks.H"
 #include "runTime.H"
 #include "sphModel.H"
 #include "sphSolver.H"
@@ -291,6 +292,7 @@ int main(int argc, char** argv)
         {
             // each rank reads its processor file and takes its subdomain
             readParticleFile(procFile, P, meta);
+            checkStartState(caseDir, procFile, startName, P, meta, model, rt);
             matchNames(meta, P, model, procFile);
             if (meta.nProcessors != Pstream::nProcs() || meta.subdomain.size() != 6)
                 fatalError(msg() << procFile << " belongs to a decomposition into " << meta.nProcessors
@@ -316,6 +318,7 @@ int main(int argc, char** argv)
         {
             const fs::path file = caseDir / startName / "particles.hdf";
             readParticleFile(file, P, meta, std::size_t(Pstream::myProcNo()), std::size_t(Pstream::nProcs()));
+            checkStartState(caseDir, file, startName, P, meta, model, rt);
             matchNames(meta, P, model, file);
             nTotal = label(P.size());
             if (Pstream::parRun())

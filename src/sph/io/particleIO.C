@@ -12,6 +12,7 @@
 #include <fcntl.h>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 #include <unistd.h>
 
 namespace sph
@@ -165,9 +166,15 @@ label idAfterLargest(const particleFields& P, std::size_t n)
     return next;
 }
 
+//- The fix for a damaged or foreign start file
+const char* const damagedFix = "run sphSetParticles again (a new start), or restart from another written time";
+
 template<class T>
 T readScalarAttr(hid_t loc, const char* name, const fs::path& file)
 {
+    if (H5Aexists(loc, name) <= 0)
+        fatalError(msg() << "Particle file " << file << " has no attribute /sph4foam/" << name << ": it is not a "
+                   "sph4foam particle file, or it is damaged: " << damagedFix, "readParticleFile");
     h5 attr(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
     h5check(attr, std::string("open attribute ") + name, file);
     T v{};
@@ -205,16 +212,25 @@ std::vector<T> readDataset(hid_t loc, const char* name, std::size_t expected, st
     {
         if (required)
             fatalError(msg() << "Particle file " << file << " has no dataset '" << name
-                       << "': it is not a sph4foam particle file, or it is damaged", "readParticleFile");
+                       << "': it is not a sph4foam particle file, or it is damaged: " << damagedFix, "readParticleFile");
         return v;
     }
     h5 ds(H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose);
     h5check(ds, std::string("open dataset ") + name, file);
+    // HDF5 would convert another type silently (a float array read as ids, a
+    // float32 state that no longer restarts bit for bit)
+    h5 type(H5Dget_type(ds), H5Tclose);
+    const bool isFloat = std::is_floating_point_v<T>;
+    if (H5Tget_class(type) != (isFloat ? H5T_FLOAT : H5T_INTEGER) || (isFloat && H5Tget_size(type) != sizeof(T)))
+        fatalError(msg() << "Dataset '" << name << "' in " << file << " is not of type "
+                   << (isFloat ? "float64" : "integer") << " (" << (H5Tget_class(type) == H5T_FLOAT ? "float" : "integer")
+                   << " of " << H5Tget_size(type) << " bytes): " << damagedFix, "readParticleFile");
     h5 space(H5Dget_space(ds), H5Sclose);
     const hssize_t n = H5Sget_simple_extent_npoints(space);
     if (std::size_t(n) != expected*ncomp)
         fatalError(msg() << "Dataset '" << name << "' in " << file << " has " << n << " values, expected "
-                   << expected*ncomp, "readParticleFile");
+                   << expected*ncomp << " (NumberOfPoints " << expected << " x " << ncomp << " components): "
+                   << damagedFix, "readParticleFile");
     if (r1 == std::size_t(-1) || (r0 == 0 && r1 == expected))
     {
         v.resize(n);
