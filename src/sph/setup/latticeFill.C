@@ -310,6 +310,10 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
         for (long k = lo[2]; k <= hi[2]; ++k)
             for (long j = lo[1]; j <= hi[1]; ++j)
             {
+                // the row's y apart from its product (in another block): with
+                // -march=native an a*b + c in one block becomes an fma, which would
+                // move some lattice points by an ulp from what earlier versions placed
+                const scalar yOff = (j + 0.5)*dx;
                 // a long fill says how far it is
                 const auto now = std::chrono::steady_clock::now();
                 if (now - lastReport > std::chrono::duration<double>(progressSeconds()))
@@ -320,9 +324,10 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
                        << std::defaultfloat << std::setprecision(6) << " % of the lattice, " << P.size()
                        << " particles" << std::endl;
                 }
+                const scalar y = origin.y + yOff;
                 for (long i = lo[0]; i <= hi[0]; ++i)
                 {
-                    const Vec3 r = point(i, j, k);
+                    const Vec3 r(origin.x + (i + 0.5)*dx, y, dim == 3 ? origin.z + (k + 0.5)*dx : 0.0);
                     const site s = classify(r);
                     if (s.what == slot::none) continue;
                     if (s.what == slot::wall)

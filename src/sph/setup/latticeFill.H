@@ -16,6 +16,21 @@ Description
     depth below surfaceLevel, measured against gravity), and mass rho dx^N, so
     that the summation density reproduces it. Ids are 0..N-1.
 
+    Size checks, before anything is allocated or written (FOAM FATAL naming dx):
+      - a lattice of more than 2^31 points in the domain box (a dx far too small);
+      - an estimated particle count (the domain's lattice points, or a sample of
+        them classified as below when those do not fit) whose fields, twice (the
+        .vtp writer copies them), exceed 80 % of the available memory: the least
+        of MemAvailable (/proc/meminfo), the cgroup's memory.max less its usage,
+        and the address-space limit (ulimit -v) less the process's size. The
+        environment variable SPH4FOAM_MEMORY_LIMIT (bytes, or 500M, 2G...)
+        replaces them (tests; a share of a node). An allocation that fails anyway
+        is a FOAM FATAL error too.
+    A fill reports its progress every 5 s (SPH4FOAM_PROGRESS_SECONDS). A fluid
+    region that receives no particle (dx larger than it or than the domain, or
+    the geometry outside the domain or inside walls) is a FOAM FATAL error naming
+    fluids.<region>; one with fewer than 10 particles a warning.
+
 Usage (system/sphSetParticlesDict)
     dimension   2;
     dx          0.001;
