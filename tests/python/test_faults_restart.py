@@ -325,3 +325,20 @@ def test_fill_progress_and_few_particles(base, tmp_path):
     case = fill_case(base, tmp_path / "few", "0.03")
     res = expect_ok(run_app("sphSetParticles", case))
     assert "fluids.column has only 8 particles" in res.out
+
+
+@pytest.mark.parametrize("fault", ["rho-nan", "kind-unknown"])
+def test_corrupted_processor_file(base, tmp_path, fault):
+    """A decomposed case (sphDecomposePar): the message names the processor file that is bad."""
+    corrupt, words = FILE_FAULTS[fault]
+    case = clone(base, tmp_path)
+    decompose(case)
+    run("sphDecomposePar", case, "-latestTime")
+    with h5py.File(case / "processor1" / START / "particles.hdf", "r+") as f:
+        row, pid = fluid_row(f)
+        corrupt(f, row)
+    before = snapshot(case.parent)
+    res = run_parallel_app("sphFoam", case, 2)
+    expect_fatal(res, f"processor1/{START}/particles.hdf", *[w.format(id=pid) for w in words])
+    assert res.out.count("FOAM FATAL") == 1, res.tail()
+    assert_unchanged(case.parent, before)

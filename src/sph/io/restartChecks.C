@@ -40,10 +40,11 @@ struct particleCheck
     double count = 0;
     double firstId = std::numeric_limits<double>::infinity();
     double value = 0;       // the value of the particle with firstId
+    double rank = 0;        // the rank that read it
     void fail(label id, double v)
     {
         ++count;
-        if (double(id) < firstId) { firstId = double(id); value = v; }
+        if (double(id) < firstId) { firstId = double(id); value = v; rank = Pstream::myProcNo(); }
     }
 };
 
@@ -60,7 +61,12 @@ void reduceChecks(std::vector<particleCheck>& checks)
         {
             auto& c = checks[k];
             c.count += all[r + 3*k];
-            if (all[r + 3*k + 1] < c.firstId) { c.firstId = all[r + 3*k + 1]; c.value = all[r + 3*k + 2]; }
+            if (all[r + 3*k + 1] < c.firstId)
+            {
+                c.firstId = all[r + 3*k + 1];
+                c.value = all[r + 3*k + 2];
+                c.rank = double(r/mine.size());
+            }
         }
 }
 
@@ -171,9 +177,15 @@ void checkStartState(const fs::path& caseDir, const fs::path& file, const std::s
         nMoving += k != std::int32_t(particleKind::wall);
     }
     reduceChecks(checks);
+    // a decomposed case's ranks read their own processor files: name the bad one
+    auto fileOf = [&](double rank)
+    {
+        return meta.processor < 0 ? f : (caseDir / ("processor" + std::to_string(int(rank))) / timeName
+                                         / file.filename()).string();
+    };
     for (const auto& c : checks)
         if (c.count > 0)
-            fatalError(msg() << "Particle file " << f << ", array '" << c.array << "': " << label(c.count)
+            fatalError(msg() << "Particle file " << fileOf(c.rank) << ", array '" << c.array << "': " << label(c.count)
                        << " particle(s) with " << c.what << " (the first: id " << label(c.firstId) << ", "
                        << c.array << " " << c.value << "). The file is damaged or was edited: " << redo,
                        "checkStartState");
@@ -185,7 +197,8 @@ void checkStartState(const fs::path& caseDir, const fs::path& file, const std::s
 
     const auto [nDup, firstDup] = duplicateIds(P);
     if (nDup > 0)
-        fatalError(msg() << "Particle file " << f << ", array 'id': " << label(nDup) << " id(s) held by more than "
+        fatalError(msg() << "Particle file " << (meta.processor < 0 ? f : fileOf(0) + " (and the other processors')")
+                   << ", array 'id': " << label(nDup) << " id(s) held by more than "
                    "one particle (the first: id " << label(firstDup) << "); ids must be unique. The file is damaged "
                    "or was merged from two runs: " << redo, "checkStartState");
     label maxId = -1;
