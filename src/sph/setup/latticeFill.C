@@ -2,6 +2,7 @@
 
 #include <sys/resource.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
