@@ -36,7 +36,7 @@ def base(tmp_path_factory):
 
 
 def clone(base, tmp_path):
-    """A copy of the base case (with its common/ beside it) that would run on to 0.003."""
+    """A copy of the base case that would run on to 0.003."""
     shutil.copytree(base.parent, tmp_path / "damBreak")
     case = tmp_path / "damBreak" / base.name
     write(case, "system/controlDict.quick", "endTime 0.003; writeInterval 0.001;\n")
@@ -200,7 +200,7 @@ def edit(case, rel, old, new):
 
 CASE_FAULTS = {
     # dx of the case changed after the set-up
-    "dx-changed": (("../common/damBreakGeometry", "spacing         0.005715;", "spacing         0.005;"),
+    "dx-changed": (("system/damBreakGeometry", "spacing         0.005715;", "spacing         0.005;"),
                    ["sphSetParticlesDict", "dx 0.005715", "dx 0.005 ", "restore dx 0.005715"]),
     # a phase renamed in constant/phaseProperties (and where the set-up names it)
     "phase-renamed": (("constant/phaseProperties", "phases          (water);\n\nwater",
