@@ -67,14 +67,26 @@ BLOW_UPS = {
     "speed of sound 1e-110": (lambda c: _replace(c, "constant/phaseProperties", "c           20;",
                                                  "c           1e-110;"),
                               ["'c' of phase water", "stiffness"]),
+    # set-up entries that would do nothing
+    "surfaceLevel with uniform pressure": (lambda c: _replace(c, "system/sphSetParticlesDict", "pressure        hydrostatic;",
+                                                              "pressure        uniform;"),
+                                           ["surfaceLevel", "sphSetParticlesDict", "pressure hydrostatic"]),
+    "hydrostatic without gravity": (lambda c: _replace(c, "constant/g", "(0 -9.81 0)", "(0 0 0)"),
+                                    ["pressure hydrostatic needs gravity", "constant/g", "sphSetParticlesDict"]),
+    "wall outside the domain": (lambda c: _replace(c, "system/sphSetParticlesDict", "min (0 0 0); max (0.1 0.25 0); }",
+                                                   "min (10 10 0); max (11 11 0); }"),
+                                ["wall tank received no particles", "walls.tank"]),
 }
+
+# faults that sphSetParticles (which reads the same model) already stops on
+SET_UP_FAULTS = ("speed of sound", "leavingDomain", "surfaceLevel", "hydrostatic without", "wall outside")
 
 
 @pytest.mark.parametrize("name", sorted(BLOW_UPS))
 def test_fault_stops_and_keeps_written_times(name, case):
     edit, needles = BLOW_UPS[name]
     edit(case)
-    if name.startswith(("speed of sound", "leavingDomain")):
+    if name.startswith(SET_UP_FAULTS):
         # an input error: sphSetParticles reads the same model and stops first
         res = run_app("sphSetParticles", case)
         expect_fatal(res, *needles)

@@ -166,6 +166,15 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
             reg.U = r.getOrDefault<Vec3>("U", Vec3());
             reg.hydrostatic = r.getWord("pressure", {"uniform", "hydrostatic"}, "uniform") == "hydrostatic";
             if (reg.hydrostatic) reg.surfaceLevel = r.get<scalar>("surfaceLevel");
+            // an entry that would do nothing is a case error, not a silent no-op
+            if (!reg.hydrostatic && r.found("surfaceLevel"))
+                fatalIOError("surfaceLevel is used only with 'pressure hydrostatic' (the region's pressure is uniform, "
+                             "pBack): set pressure hydrostatic, or remove surfaceLevel", r.location("surfaceLevel"),
+                             r.scopedKey("surfaceLevel"));
+            if (reg.hydrostatic && !(std::sqrt(model.g.x*model.g.x + model.g.y*model.g.y + model.g.z*model.g.z) > 0))
+                fatalIOError("pressure hydrostatic needs gravity, but constant/g is (0 0 0): the pressure would be "
+                             "uniform. Set the gravity in constant/g, or pressure uniform", r.location("pressure"),
+                             r.scopedKey("pressure"));
             if (dim == 2) reg.U.z = 0;
             fluids.push_back(std::move(reg));
         }
@@ -408,6 +417,17 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
                        "normal and extents in system/sphSetParticlesDict", "sphSetParticles");
     }
     os << "    total " << std::setw(22) << P.size() << " particles\n";
+    // a declared wall that got no particle leaves its fluid unbounded (a leak)
+    for (std::size_t w = 0; w < walls.size(); ++w)
+        if (countWall[int(w)] == 0)
+        {
+            const dictionary& wd = setup.subDict("walls");
+            fatalIOError("wall " + walls[w].patch->name + " received no particles: no lattice point (dx "
+                         + std::to_string(dx) + ") lies in its shell of " + std::to_string(walls[w].thickness)
+                         + " inside the domain. Give a dx smaller than the geometry, check that the wall lies "
+                         "inside the domain box, or remove the wall", wd.location(walls[w].patch->name),
+                         wd.scopedKey(walls[w].patch->name));
+        }
     // a declared fluid region that got no particle is a case error (dx larger
     // than its geometry, the geometry outside the domain or inside a wall)
     const dictionary& fd = setup.subDict("fluids");
