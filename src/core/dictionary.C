@@ -88,6 +88,7 @@ dictionary::dictionary(dictionary&& other) noexcept
     parent_(other.parent_),
     entries_(std::move(other.entries_))
 {
+    other.entriesChanged();
     reparent();
 }
 
@@ -101,9 +102,54 @@ dictionary& dictionary::operator=(dictionary&& other) noexcept
         where_ = std::move(other.where_);
         parent_ = other.parent_;
         entries_ = std::move(other.entries_);
+        entriesChanged();
+        other.entriesChanged();
         reparent();
     }
     return *this;
+}
+
+
+void dictionary::updateIndex() const
+{
+    if (indexed_ > entries_.size()) entriesChanged();
+    for (; indexed_ < entries_.size(); ++indexed_)
+    {
+        const entry& e = *entries_[indexed_];
+        index_.emplace(e.keyword_, indexed_);
+        if (e.isPattern_) patternPositions_.push_back(indexed_);
+    }
+}
+
+
+void dictionary::entriesChanged() const
+{
+    index_.clear();
+    patternPositions_.clear();
+    indexed_ = 0;
+}
+
+
+std::unique_ptr<entry>* dictionary::findLiteral(const word& key)
+{
+    updateIndex();
+    const auto it = index_.find(key);
+    if (it == index_.end()) return nullptr;
+    std::unique_ptr<entry>& e = entries_[it->second];
+    if (e->keyword_ != key)
+    {
+        // entries_ changed without entriesChanged(): index afresh
+        entriesChanged();
+        return findLiteral(key);
+    }
+    return &e;
+}
+
+
+const entry* dictionary::findLiteral(const word& key) const
+{
+    std::unique_ptr<entry>* e = const_cast<dictionary*>(this)->findLiteral(key);
+    return e ? e->get() : nullptr;
 }
 
 
@@ -174,13 +220,11 @@ std::string dictionary::scopedKey(const word& key) const
 
 const entry* dictionary::findEntry(const word& key) const
 {
-    for (const auto& e : entries_)
+    if (const entry* e = findLiteral(key)) return e;
+    for (auto it = patternPositions_.rbegin(); it != patternPositions_.rend(); ++it)
     {
-        if (e->keyword_ == key) return e.get();
-    }
-    for (auto it = entries_.rbegin(); it != entries_.rend(); ++it)
-    {
-        if ((*it)->isPattern_ && patternMatches((*it)->keyword_, key)) return it->get();
+        const entry& e = *entries_[*it];
+        if (e.isPattern_ && patternMatches(e.keyword_, key)) return &e;
     }
     return nullptr;
 }
@@ -282,12 +326,7 @@ const dictionary& topLevel(const dictionary& d)
 
 const entry* findHere(const dictionary& d, const word& key, bool patterns)
 {
-    if (patterns) return d.findEntry(key);
-    for (const auto& e : d.entries_)
-    {
-        if (e->keyword_ == key) return e.get();
-    }
-    return nullptr;
+    return patterns ? d.findEntry(key) : d.findLiteral(key);
 }
 
 //- Plain key: here, then (if recursive) in the enclosing dictionaries
@@ -426,21 +465,13 @@ void dictionary::checkKeys(const std::vector<word>& allowed) const
 namespace
 {
 
-std::unique_ptr<entry>* findLiteralEntry(dictionary& d, const word& key)
-{
-    for (auto& e : d.entries_)
-    {
-        if (e->keyword_ == key) return &e;
-    }
-    return nullptr;
-}
-
 //- Put 'e' in place of the entry with the same keyword, or append it
 entry& putEntry(dictionary& d, std::unique_ptr<entry> e)
 {
-    std::unique_ptr<entry>* existing = findLiteralEntry(d, e->keyword_);
+    std::unique_ptr<entry>* existing = d.findLiteral(e->keyword_);
     if (existing)
     {
+        if ((*existing)->isPattern_ != e->isPattern_) d.entriesChanged();
         *existing = std::move(e);
     }
     else
@@ -482,6 +513,7 @@ bool dictionary::remove(const word& key)
         [&key](const std::unique_ptr<entry>& e) { return e->keyword_ == key; });
     if (it == entries_.end()) return false;
     entries_.erase(it);
+    entriesChanged();
     return true;
 }
 

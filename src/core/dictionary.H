@@ -41,6 +41,7 @@ Usage
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace sph
@@ -177,6 +178,21 @@ public:
     const dictionary* parent_ = nullptr;
     std::vector<std::unique_ptr<entry>> entries_;
     void reparent();
+    //  findLiteral(): the slot of the entry whose keyword is 'key' (pattern or
+    //  not), or nullptr; constant time through an index kept beside entries_
+    //  (appending needs nothing; call entriesChanged() after erasing, reordering
+    //  or replacing an entry by one of another keyword or pattern flag)
+    std::unique_ptr<entry>* findLiteral(const word& key);
+    const entry* findLiteral(const word& key) const;
+    void entriesChanged() const;
+
+private:
+    //- Bring the index up to date with the entries appended since
+    void updateIndex() const;
+
+    mutable std::unordered_map<word, std::size_t> index_;   // keyword -> position
+    mutable std::vector<std::size_t> patternPositions_;     // of pattern keywords, ascending
+    mutable std::size_t indexed_ = 0;                       // entries_[0, indexed_) indexed
 };
 
 //- One entry in OpenFOAM's layout at 'indentLevel' (4 spaces per level):

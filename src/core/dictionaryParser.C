@@ -62,13 +62,12 @@ struct ReadContext
 
 // * * * * * * * * * * * * Adding entries (input modes)  * * * * * * * * * * //
 
-std::unique_ptr<entry>* findLiteral(dictionary& d, const word& key)
+//- Put 'e' in the slot 'existing' of 'd' (same keyword), keeping d's index right
+void replaceEntry(dictionary& d, std::unique_ptr<entry>& existing, std::unique_ptr<entry> e)
 {
-    for (auto& e : d.entries_)
-    {
-        if (e->keyword_ == key) return &e;
-    }
-    return nullptr;
+    if (existing->isPattern_ != e->isPattern_) d.entriesChanged();
+    existing = std::move(e);
+    adoptEntry(d, *existing);
 }
 
 
@@ -78,7 +77,7 @@ void mergeDict(dictionary& dst, dictionary&& src)
 {
     for (auto& e : src.entries_)
     {
-        std::unique_ptr<entry>* existing = findLiteral(dst, e->keyword_);
+        std::unique_ptr<entry>* existing = dst.findLiteral(e->keyword_);
         if (!existing)
         {
             dst.entries_.push_back(std::move(e));
@@ -90,11 +89,11 @@ void mergeDict(dictionary& dst, dictionary&& src)
         }
         else
         {
-            *existing = std::move(e);
-            adoptEntry(dst, **existing);
+            replaceEntry(dst, *existing, std::move(e));
         }
     }
     src.entries_.clear();
+    src.entriesChanged();
 }
 
 
@@ -110,7 +109,7 @@ void warnDuplicate(const dictionary& d, const entry& e)
 //- Add 'e' to 'd' as OpenFOAM does when reading with input mode 'mode'
 void addEntry(dictionary& d, std::unique_ptr<entry> e, InputMode mode)
 {
-    std::unique_ptr<entry>* existing = findLiteral(d, e->keyword_);
+    std::unique_ptr<entry>* existing = d.findLiteral(e->keyword_);
     if (!existing)
     {
         d.entries_.push_back(std::move(e));
@@ -136,8 +135,7 @@ void addEntry(dictionary& d, std::unique_ptr<entry> e, InputMode mode)
         case InputMode::overwrite:
             break;
     }
-    *existing = std::move(e);
-    adoptEntry(d, **existing);
+    replaceEntry(d, *existing, std::move(e));
 }
 
 
@@ -685,6 +683,7 @@ private:
             d.entries_.erase(std::remove_if(d.entries_.begin(), d.entries_.end(), matches),
                              d.entries_.end());
         }
+        d.entriesChanged();
     }
 
     InputMode readInputMode(const dictionary& d, const token& t)
