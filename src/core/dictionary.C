@@ -11,7 +11,10 @@
 #include <cctype>
 #include <cerrno>
 #include <climits>
+#include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 
 namespace sph
@@ -666,6 +669,8 @@ public:
         ++pos_;
     }
 
+    const word& keyword() const { return e_.keyword(); }
+
     [[noreturn]] void fail(const std::string& message) const
     {
         fatalIOError(message, e_.location(), owner_.scopedKey(e_.keyword()));
@@ -716,10 +721,19 @@ private:
 };
 
 
-scalar readScalarValue(TokenReader& r)
+//- A number as a scalar no larger in magnitude than 'largest' (every typed
+//  read of a floating-point value comes here, so none can be inf or nan)
+scalar readScalarValue(TokenReader& r, scalar largest = std::numeric_limits<scalar>::max())
 {
     const token& t = r.take("scalar");
     if (t.type != token::Type::number) r.wrongType("scalar", &t);
+    if (!(std::abs(t.number) <= largest))
+    {
+        std::ostringstream limit;
+        limit << largest;
+        r.fail("Number " + t.text + " of entry '" + r.keyword() + "' is out of range: "
+               "its magnitude must be at most " + limit.str());
+    }
     return t.number;
 }
 
@@ -787,7 +801,10 @@ template<> struct ValueReader<scalar>
 template<> struct ValueReader<float>
 {
     static constexpr bool dimensioned = true;
-    static float read(TokenReader& r) { return static_cast<float>(readScalarValue(r)); }
+    static float read(TokenReader& r)
+    {
+        return static_cast<float>(readScalarValue(r, std::numeric_limits<float>::max()));
+    }
 };
 
 template<> struct ValueReader<int>

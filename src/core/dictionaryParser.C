@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -49,15 +50,45 @@ namespace
 
 enum class InputMode { merge, overwrite, protect, warn, error };
 
+// Bounds on nesting: every nesting level is a level of recursion (reading,
+// copying, writing, destroying), so deeper input would overflow the stack
 constexpr int maxIncludeDepth = 64;
+constexpr int maxNestingDepth = 128;   // { } of dictionaries, ( ) { } in an entry, ${ ${ } }
 
 //- State shared by a file and everything it includes
 struct ReadContext
 {
     fs::path caseDir;
     InputMode mode = InputMode::merge;
-    int includeDepth = 0;
+    std::vector<std::string> includeStack;   // the files being read, outermost first
+    std::vector<fs::path> includeIds;        // the same, canonical (to find a cycle)
+    int dictDepth = 0;                       // of the dictionary being read (top: 0)
 };
+
+//- A file's identity for finding #include cycles: its canonical path
+fs::path fileId(const fs::path& file)
+{
+    std::error_code ec;
+    const fs::path id = fs::weakly_canonical(file, ec);
+    return ec ? file.lexically_normal() : id;
+}
+
+//- Levels of sub-dictionaries below 'd' (0: none)
+int nestingDepth(const dictionary& d)
+{
+    int depth = 0;
+    for (const auto& e : d.entries_)
+    {
+        if (e->isDict()) depth = std::max(depth, 1 + nestingDepth(e->dict()));
+    }
+    return depth;
+}
+
+std::string tooDeep(const std::string& what)
+{
+    return what + " nested more than " + std::to_string(maxNestingDepth)
+        + " levels deep (the reader's limit)";
+}
 
 
 // * * * * * * * * * * * * Adding entries (input modes)  * * * * * * * * * * //
@@ -320,8 +351,15 @@ private:
         sub.scope_ = d.scopedKey(key.text);
         sub.where_ = e->where_;
 
+        if (ctx_.dictDepth >= maxNestingDepth)
+        {
+            error(tooDeep("Dictionary '" + key.text + "' (opened at line "
+                          + std::to_string(brace.line) + ")"), brace.line, d, key.text);
+        }
         ++depth_;
+        ++ctx_.dictDepth;
         readBody(sub, &brace);
+        --ctx_.dictDepth;
         --depth_;
         return e;
     }
@@ -336,13 +374,41 @@ private:
             const entry* source = lookupMacro(d, raw[0]);
             if (source && source->isDict())
             {
+                checkCopyDepth(d, key, raw[0], source->dict(), 1);
                 e->dict_ = std::make_unique<dictionary>(source->dict());
                 e->dict_->where_ = e->where_;
                 return e;
             }
         }
         e->tokens_ = expandMacros(d, raw);
+        checkNumbers(d, key, e->tokens_);
         return e;
+    }
+
+    //- A dictionary copied by a macro must not nest deeper than the limit
+    void checkCopyDepth(const dictionary& d, const token& key, const token& macro,
+                        const dictionary& source, int levels) const
+    {
+        if (ctx_.dictDepth + levels + nestingDepth(source) > maxNestingDepth)
+        {
+            error(tooDeep("Dictionary copied by " + macro.text + " into '" + key.text + "'"),
+                  macro.line, d, key.text);
+        }
+    }
+
+    //- A number that does not fit a double (1e999) is read as inf by strtod:
+    //  an error at the entry, as no entry of a case can mean an infinite value
+    void checkNumbers(const dictionary& d, const token& key, const std::vector<token>& tokens) const
+    {
+        for (const token& t : tokens)
+        {
+            if (t.type == token::Type::number && !std::isfinite(t.number))
+            {
+                error("Number " + t.text + " in entry '" + key.text + "' at line "
+                      + std::to_string(t.line) + " is out of range: it does not fit a double"
+                      " (largest magnitude about 1.8e308)", t.line, d, key.text);
+            }
+        }
     }
 
     //- Tokens up to the ';' outside ( ) and { }
@@ -359,6 +425,10 @@ private:
 
             if (isPunct(t, '(') || isPunct(t, '{'))
             {
+                if (open.size() >= std::size_t(maxNestingDepth))
+                {
+                    error(tooDeep("Brackets in " + what), t.line, d, key.text);
+                }
                 open.push_back(&t);
             }
             else if (isPunct(t, ')') || isPunct(t, '}'))
@@ -477,8 +547,13 @@ private:
     }
 
     //- Expand $name and ${name} in a string (names: letters, digits . : _)
-    std::string expandString(const dictionary& d, const std::string& s, int line) const
+    std::string expandString(const dictionary& d, const std::string& s, int line,
+                             int depth = 0) const
     {
+        if (depth > maxNestingDepth)
+        {
+            error(tooDeep("Macros ${...} in \"" + s.substr(0, 40) + "...\""), line, d);
+        }
         std::string out;
         std::size_t i = 0;
         while (i < s.size())
@@ -496,7 +571,7 @@ private:
                 {
                     error("Missing '}' in \"" + s + "\"", line, d);
                 }
-                name = expandString(d, s.substr(i + 2, close - i - 2), line);
+                name = expandString(d, s.substr(i + 2, close - i - 2), line, depth + 1);
                 i = close + 1;
             }
             else
@@ -541,6 +616,7 @@ private:
             error("Attempt to use primitive entry '" + macroName(d, t)
                   + "' as a sub-dictionary (" + t.text + ")", t.line, d);
         }
+        checkCopyDepth(d, t, t, source->dict(), 0);
         dictionary copy(source->dict());
         for (auto& e : copy.entries_)
         {
@@ -641,15 +717,24 @@ private:
 
     void readIncluded(dictionary& d, const std::string& text, const std::string& file, int line)
     {
-        if (ctx_.includeDepth >= maxIncludeDepth)
+        std::vector<std::string>& stack = ctx_.includeStack;
+        const fs::path id = fileId(file);
+        const bool recursive =
+            std::find(ctx_.includeIds.begin(), ctx_.includeIds.end(), id) != ctx_.includeIds.end();
+        if (recursive || stack.size() > std::size_t(maxIncludeDepth))
         {
-            error("#include nested more than " + std::to_string(maxIncludeDepth)
-                  + " levels deep (does \"" + file + "\" include itself?)", line, d);
+            std::string chain;
+            for (const std::string& f : stack) chain += "\"" + f + "\" -> ";
+            error(std::string(recursive ? "Recursive #include" : "#include nested more than "
+                  + std::to_string(maxIncludeDepth) + " levels deep") + ": " + chain
+                  + "\"" + file + "\"" + (recursive ? " (a file includes itself)" : ""), line, d);
         }
-        ++ctx_.includeDepth;
+        stack.push_back(file);
+        ctx_.includeIds.push_back(id);
         Parser included(ctx_, text, file, true);
         included.readInto(d);
-        --ctx_.includeDepth;
+        ctx_.includeIds.pop_back();
+        stack.pop_back();
     }
 
     //- "#remove key", "#remove "regex"", "#remove (k1 "k.*")"
@@ -730,6 +815,8 @@ void parseDictionaryText(dictionary& top,
     const fs::path absoluteCase = fs::absolute(caseDir, ec);
     ctx.caseDir = (ec ? caseDir : absoluteCase).lexically_normal();
     if (ctx.caseDir.filename().empty()) ctx.caseDir = ctx.caseDir.parent_path();   // "x/." -> "x"
+    ctx.includeStack.push_back(fileName);
+    ctx.includeIds.push_back(fileId(fileName));
     Parser(ctx, text, fileName, false).readInto(top);
     top.reparent();
 }
