@@ -198,7 +198,7 @@ dictionary dictionary::read(const fs::path& file)
     std::string text;
     if (!readTextFile(file, text))
     {
-        fatalIOError("Cannot open file \"" + file.string() + "\"",
+        fatalIOError("Cannot open file \"" + file.string() + "\"" + unreadableReason(file),
                      SourceLocation{file.string(), 0}, "");
     }
     return parse(text, file.string());

@@ -24,6 +24,10 @@ Description
 
     Every entry remembers its file and line; lookups that fail throw sph::FatalError in
     OpenFOAM's IO-error layout naming file, line, entry and, for a keyword, the choices.
+    Typed reads are checked: a scalar, float or vector component must be a finite number
+    that fits the type (1e999, nan and inf are errors at their entry), an int or label an
+    integer that fits (3.5, 1e30 and 99999999999999999999 are errors at their entry).
+    Nesting, #include depth and macro recursion are bounded (see dictionaryParser.H).
 
 Usage
     auto dict = sph::dictionary::read("case/system/controlDict");

@@ -32,6 +32,21 @@ bool readTextFile(const fs::path& file, std::string& text)
 }
 
 
+std::string unreadableReason(const fs::path& file)
+{
+    std::error_code ec;
+    if (fs::is_symlink(fs::symlink_status(file, ec)) && !fs::exists(file, ec))
+    {
+        return ": it is a broken symbolic link (its target does not exist)";
+    }
+    const fs::file_status status = fs::status(file, ec);
+    if (!fs::exists(status)) return "";
+    if (fs::is_directory(status)) return ": it is a directory, not a file";
+    if (!fs::is_regular_file(status)) return ": it is not a regular file";
+    return ": it cannot be read (check its permissions)";
+}
+
+
 bool patternMatches(const std::string& pattern, const std::string& key)
 {
     try
@@ -692,7 +707,8 @@ private:
         {
             if (optional) return;
             error("Cannot open include file \"" + file.string()
-                  + "\" while reading dictionary \"" + d.name() + "\"", t.line, d);
+                  + "\" while reading dictionary \"" + d.name() + "\""
+                  + unreadableReason(file), t.line, d);
         }
         readIncluded(d, text, file.string(), t.line);
     }
@@ -725,9 +741,9 @@ private:
         {
             std::string chain;
             for (const std::string& f : stack) chain += "\"" + f + "\" -> ";
-            error(std::string(recursive ? "Recursive #include" : "#include nested more than "
-                  + std::to_string(maxIncludeDepth) + " levels deep") + ": " + chain
-                  + "\"" + file + "\"" + (recursive ? " (a file includes itself)" : ""), line, d);
+            error("#include nested more than " + std::to_string(maxIncludeDepth) + " levels deep"
+                  + (recursive ? ": a file includes itself, which never ends (" : " (")
+                  + chain + "\"" + file + "\")", line, d);
         }
         stack.push_back(file);
         ctx_.includeIds.push_back(id);

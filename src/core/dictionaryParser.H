@@ -30,6 +30,15 @@ Description
     value of an environment variable. An entry that is exactly one macro naming
     a dictionary ("foo $bar;") becomes a copy of that dictionary; a dictionary
     named inside a longer entry is inserted as "{ ... }".
+
+    Limits (each level of nesting is a level of recursion): dictionaries nest at
+    most 128 levels deep, also when a macro copies one into another; brackets
+    ( ) { } inside one entry and ${...} inside ${...} nest at most 128 levels;
+    #include nests at most 64 files deep, and a file that includes itself,
+    directly or through others, is an error naming the chain. A number that
+    does not fit a double (1e999) is an error at its entry. Keyword lookups
+    go through an index (dictionary::findLiteral), so reading is linear in the
+    size of the input.
 \*---------------------------------------------------------------------------*/
 #pragma once
 
@@ -51,6 +60,11 @@ void parseDictionaryText(dictionary& top,
 
 //- Read a whole (regular) file into 'text'; false if it cannot be read
 bool readTextFile(const std::filesystem::path& file, std::string& text);
+
+//- Why an existing 'file' cannot be read, to append to a "Cannot open" message:
+//  ": it is a directory, not a file", ": it is a broken symbolic link ..."; ""
+//  if it does not exist (the message says so already)
+std::string unreadableReason(const std::filesystem::path& file);
 
 //- A deep copy of an entry (defined in dictionary.C)
 std::unique_ptr<entry> cloneEntry(const entry& e);

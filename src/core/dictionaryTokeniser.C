@@ -3,8 +3,10 @@
 \*---------------------------------------------------------------------------*/
 #include "dictionaryTokeniser.H"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 
 namespace sph
@@ -51,6 +53,27 @@ bool isNumberChar(char c)
 }
 
 
+//- Position of the first byte of 's' that is not part of valid UTF-8, or npos
+std::size_t invalidUtf8(const std::string& s)
+{
+    std::size_t i = 0;
+    while (i < s.size())
+    {
+        const unsigned char c = static_cast<unsigned char>(s[i]);
+        const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2
+                        : (c >> 3) == 0x1e ? 3 : -1;
+        if (extra < 0 || c == 0xc0 || c == 0xc1 || c > 0xf4) return i;
+        if (i + extra >= s.size()) return i;
+        for (int k = 1; k <= extra; ++k)
+        {
+            if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return i;
+        }
+        i += 1 + extra;
+    }
+    return std::string::npos;
+}
+
+
 //- Character source with line counting
 class Lexer
 {
@@ -62,10 +85,12 @@ public:
 
     std::vector<token> run()
     {
+        checkNoNul();
         std::vector<token> tokens;
         while (skipSpaceAndComments())
         {
             tokens.push_back(next());
+            checkUtf8(tokens.back());
         }
         return tokens;
     }
@@ -91,6 +116,31 @@ private:
     [[noreturn]] void error(const std::string& message, int line) const
     {
         fatalIOError(message, SourceLocation{file_, line}, "");
+    }
+
+    //- A NUL byte anywhere: a binary or truncated file, not a dictionary
+    void checkNoNul() const
+    {
+        const std::size_t nul = text_.find('\0');
+        if (nul == std::string::npos) return;
+        const int line = line_ + int(std::count(text_.begin(), text_.begin() + nul, '\n'));
+        error("NUL byte (0x00) at line " + std::to_string(line) + ", byte "
+              + std::to_string(nul + 1) + ": the file is binary or corrupt, not a text "
+              "dictionary (rewrite it as text)", line);
+    }
+
+    //- Words, strings and verbatim text must be UTF-8 (comments may hold anything)
+    void checkUtf8(const token& t) const
+    {
+        const std::size_t bad = invalidUtf8(t.text);
+        if (bad == std::string::npos) return;
+        char byte[8];
+        std::snprintf(byte, sizeof byte, "0x%02x", static_cast<unsigned char>(t.text[bad]));
+        std::size_t shown = std::min<std::size_t>(bad, 40);
+        while (shown > 0 && (static_cast<unsigned char>(t.text[shown]) >> 6) == 0x2) --shown;
+        error(std::string("Invalid UTF-8 byte ") + byte + " in a token starting at line "
+              + std::to_string(t.line) + " (after \"" + t.text.substr(0, shown)
+              + "\"): save the file as UTF-8 text", t.line);
     }
 
     //- Skip white space and comments; false at the end of the text

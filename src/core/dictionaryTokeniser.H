@@ -17,6 +17,8 @@ Description
                       "div(phi,U)" is one word, and so is "s]" in "[m^2/s]"
       - "$name", "${...}" (macros) and "#name" (directives) are words
     Line and block comments are skipped. Every token records its line.
+    A NUL byte anywhere, or a word, string or verbatim text that is not valid
+    UTF-8, is an error naming the line (comments may hold any other bytes).
 \*---------------------------------------------------------------------------*/
 #pragma once
 

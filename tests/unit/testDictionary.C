@@ -953,3 +953,76 @@ TEST(RoundTrip, expectedFilesAgreeWithKnownDifferences)
     }
     ::testing::internal::GetCapturedStderr();
 }
+
+
+// * * * * * * * * * * * * * Reliability (issue 11)  * * * * * * * * * * * * //
+
+TEST(Dictionary, lookupsFollowEveryEdit)
+{
+    // the keyword index must follow appends, replacements, #remove and remove()
+    dictionary d = parse("a 1;\n\"p.*\" 2;\nb 3;\na 4;\n#remove b\nc 5;\n\"q\" 6;\nq 7;\n");
+    EXPECT_EQ(d.toc(), (std::vector<word>{"a", "p.*", "c", "q"}));
+    EXPECT_EQ(d.get<label>("a"), 4);
+    EXPECT_FALSE(d.found("b"));
+    EXPECT_EQ(d.get<label>("c"), 5);
+    EXPECT_EQ(d.get<label>("px"), 2);                   // pattern
+    EXPECT_FALSE(d.findEntry("q")->isPattern());        // the literal q replaced "q"
+    EXPECT_TRUE(d.remove("a"));
+    d.set("a", "8");
+    EXPECT_EQ(d.get<label>("a"), 8);
+    EXPECT_EQ(d.get<label>("c"), 5);
+    dictionary copy(d);
+    copy.set("z", "9");
+    EXPECT_EQ(copy.get<label>("z"), 9);
+    EXPECT_FALSE(d.found("z"));
+    dictionary moved(std::move(copy));
+    EXPECT_EQ(moved.get<label>("c"), 5);
+}
+
+TEST(Dictionary, numbersOutOfRangeAreErrorsAtTheirEntry)
+{
+    for (const char* text : {"x 1e999;", "x -1e999;", "x (0 1e400 0);", "x 2e308;"})
+    {
+        const FatalError err = fatalOf([&] { parse("a 1;\n" + std::string(text) + "\n"); });
+        EXPECT_CONTAINS(err.message(), "out of range");
+        EXPECT_EQ(err.entry(), "x");
+        EXPECT_EQ(err.where().line, 2);
+    }
+    const dictionary d = parse("f 1e39;\nn nan;\ntiny 1e-999;\n");
+    EXPECT_CONTAINS(fatalOf([&] { d.get<float>("f"); }).message(), "out of range");
+    EXPECT_CONTAINS(fatalOf([&] { d.get<scalar>("n"); }).message(), "expected scalar");
+    EXPECT_EQ(d.get<scalar>("tiny"), 0);               // underflow is zero, as strtod
+}
+
+TEST(Dictionary, nestingIsBounded)
+{
+    auto nested = [](int n, const std::string& open, const std::string& close,
+                     const std::string& inner)
+    {
+        std::string s;
+        for (int i = 0; i < n; ++i) s += "k" + std::to_string(i) + " " + open;
+        s += inner;
+        for (int i = 0; i < n; ++i) s += close;
+        return s;
+    };
+    EXPECT_NO_THROW(parse(nested(128, "{ ", " }", "x 1;")));
+    EXPECT_CONTAINS(fatalOf([&] { parse(nested(129, "{ ", " }", "x 1;")); }).message(),
+                    "nested more than 128 levels");
+    EXPECT_CONTAINS(fatalOf([&] { parse("a " + std::string(200, '(') + "1"
+                                        + std::string(200, ')') + ";"); }).message(),
+                    "nested more than 128 levels");
+    std::string copies = "d0 { x 1; }\n";
+    for (int i = 1; i < 200; ++i)
+    {
+        copies += "d" + std::to_string(i) + " { y $d" + std::to_string(i - 1) + "; }\n";
+    }
+    EXPECT_CONTAINS(fatalOf([&] { parse(copies); }).message(), "Dictionary copied by $d");
+}
+
+TEST(Dictionary, corruptTextIsAnError)
+{
+    EXPECT_CONTAINS(fatalOf([&] { parse(std::string("a 1;\nb 2\0;", 10)); }).message(),
+                    "NUL byte (0x00) at line 2");
+    EXPECT_CONTAINS(fatalOf([&] { parse("a \"x\xc3(\";"); }).message(), "Invalid UTF-8 byte 0xc3");
+    EXPECT_EQ(parse("// \xb0 latin-1 in a comment\na \"\xc2\xb0" "C\";").get<word>("a"), "\xc2\xb0" "C");
+}

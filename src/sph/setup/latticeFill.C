@@ -40,7 +40,13 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
 
     // walls: thickness from 'layers'
     std::vector<wallRegion> walls;
-    const int defaultLayers = int(std::ceil(model.R/dx - 1e-9));
+    const scalar supportLayers = std::ceil(model.R/dx - 1e-9);
+    // derived from dx and hByDx, so a bad value names them, not a 'layers' the case lacks
+    if (!(supportLayers >= 1 && supportLayers < 1e6))
+        fatalIOError(msg() << "the kernel support R = " << model.R << " is " << model.R/dx
+                     << " dx (dx " << dx << "): no usable wall thickness; check dx here and hByDx in"
+                     " system/sphSchemes", setup.location("dx"), setup.scopedKey("dx"));
+    const int defaultLayers = int(supportLayers);
     for (const auto& w : model.walls)
     {
         const dictionary& wd = setup.subDict("walls").subDict(w.name);
