@@ -153,7 +153,8 @@ OUT_OF_RANGE = [
 
 
 @pytest.mark.parametrize("rel,old,new,entry,cause", OUT_OF_RANGE,
-                         ids=[f"{r[3]}={r[2].split()[-1].rstrip(';')}" for r in OUT_OF_RANGE])
+                         ids=[r[3] + "=" + r[2].rsplit("; ", 1)[-1].split(None, 1)[1].rstrip(";")
+                              .replace(" ", "_") for r in OUT_OF_RANGE])
 def test_number_out_of_range_names_its_entry(case, rel, old, new, entry, cause):
     path = case / rel
     text = path.read_text()
