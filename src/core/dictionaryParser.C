@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -31,6 +32,21 @@ bool readTextFile(const fs::path& file, std::string& text)
 }
 
 
+std::string unreadableReason(const fs::path& file)
+{
+    std::error_code ec;
+    if (fs::is_symlink(fs::symlink_status(file, ec)) && !fs::exists(file, ec))
+    {
+        return ": it is a broken symbolic link (its target does not exist)";
+    }
+    const fs::file_status status = fs::status(file, ec);
+    if (!fs::exists(status)) return "";
+    if (fs::is_directory(status)) return ": it is a directory, not a file";
+    if (!fs::is_regular_file(status)) return ": it is not a regular file";
+    return ": it cannot be read (check its permissions)";
+}
+
+
 bool patternMatches(const std::string& pattern, const std::string& key)
 {
     try
@@ -49,26 +65,55 @@ namespace
 
 enum class InputMode { merge, overwrite, protect, warn, error };
 
+// Bounds on nesting: every nesting level is a level of recursion (reading,
+// copying, writing, destroying), so deeper input would overflow the stack
 constexpr int maxIncludeDepth = 64;
+constexpr int maxNestingDepth = 128;   // { } of dictionaries, ( ) { } in an entry, ${ ${ } }
 
 //- State shared by a file and everything it includes
 struct ReadContext
 {
     fs::path caseDir;
     InputMode mode = InputMode::merge;
-    int includeDepth = 0;
+    std::vector<std::string> includeStack;   // the files being read, outermost first
+    std::vector<fs::path> includeIds;        // the same, canonical (to find a cycle)
+    int dictDepth = 0;                       // of the dictionary being read (top: 0)
 };
+
+//- A file's identity for finding #include cycles: its canonical path
+fs::path fileId(const fs::path& file)
+{
+    std::error_code ec;
+    const fs::path id = fs::weakly_canonical(file, ec);
+    return ec ? file.lexically_normal() : id;
+}
+
+//- Levels of sub-dictionaries below 'd' (0: none)
+int nestingDepth(const dictionary& d)
+{
+    int depth = 0;
+    for (const auto& e : d.entries_)
+    {
+        if (e->isDict()) depth = std::max(depth, 1 + nestingDepth(e->dict()));
+    }
+    return depth;
+}
+
+std::string tooDeep(const std::string& what)
+{
+    return what + " nested more than " + std::to_string(maxNestingDepth)
+        + " levels deep (the reader's limit)";
+}
 
 
 // * * * * * * * * * * * * Adding entries (input modes)  * * * * * * * * * * //
 
-std::unique_ptr<entry>* findLiteral(dictionary& d, const word& key)
+//- Put 'e' in the slot 'existing' of 'd' (same keyword), keeping d's index right
+void replaceEntry(dictionary& d, std::unique_ptr<entry>& existing, std::unique_ptr<entry> e)
 {
-    for (auto& e : d.entries_)
-    {
-        if (e->keyword_ == key) return &e;
-    }
-    return nullptr;
+    if (existing->isPattern_ != e->isPattern_) d.entriesChanged();
+    existing = std::move(e);
+    adoptEntry(d, *existing);
 }
 
 
@@ -78,7 +123,7 @@ void mergeDict(dictionary& dst, dictionary&& src)
 {
     for (auto& e : src.entries_)
     {
-        std::unique_ptr<entry>* existing = findLiteral(dst, e->keyword_);
+        std::unique_ptr<entry>* existing = dst.findLiteral(e->keyword_);
         if (!existing)
         {
             dst.entries_.push_back(std::move(e));
@@ -90,11 +135,11 @@ void mergeDict(dictionary& dst, dictionary&& src)
         }
         else
         {
-            *existing = std::move(e);
-            adoptEntry(dst, **existing);
+            replaceEntry(dst, *existing, std::move(e));
         }
     }
     src.entries_.clear();
+    src.entriesChanged();
 }
 
 
@@ -110,7 +155,7 @@ void warnDuplicate(const dictionary& d, const entry& e)
 //- Add 'e' to 'd' as OpenFOAM does when reading with input mode 'mode'
 void addEntry(dictionary& d, std::unique_ptr<entry> e, InputMode mode)
 {
-    std::unique_ptr<entry>* existing = findLiteral(d, e->keyword_);
+    std::unique_ptr<entry>* existing = d.findLiteral(e->keyword_);
     if (!existing)
     {
         d.entries_.push_back(std::move(e));
@@ -136,8 +181,7 @@ void addEntry(dictionary& d, std::unique_ptr<entry> e, InputMode mode)
         case InputMode::overwrite:
             break;
     }
-    *existing = std::move(e);
-    adoptEntry(d, **existing);
+    replaceEntry(d, *existing, std::move(e));
 }
 
 
@@ -322,8 +366,15 @@ private:
         sub.scope_ = d.scopedKey(key.text);
         sub.where_ = e->where_;
 
+        if (ctx_.dictDepth >= maxNestingDepth)
+        {
+            error(tooDeep("Dictionary '" + key.text + "' (opened at line "
+                          + std::to_string(brace.line) + ")"), brace.line, d, key.text);
+        }
         ++depth_;
+        ++ctx_.dictDepth;
         readBody(sub, &brace);
+        --ctx_.dictDepth;
         --depth_;
         return e;
     }
@@ -338,13 +389,41 @@ private:
             const entry* source = lookupMacro(d, raw[0]);
             if (source && source->isDict())
             {
+                checkCopyDepth(d, key, raw[0], source->dict(), 1);
                 e->dict_ = std::make_unique<dictionary>(source->dict());
                 e->dict_->where_ = e->where_;
                 return e;
             }
         }
         e->tokens_ = expandMacros(d, raw);
+        checkNumbers(d, key, e->tokens_);
         return e;
+    }
+
+    //- A dictionary copied by a macro must not nest deeper than the limit
+    void checkCopyDepth(const dictionary& d, const token& key, const token& macro,
+                        const dictionary& source, int levels) const
+    {
+        if (ctx_.dictDepth + levels + nestingDepth(source) > maxNestingDepth)
+        {
+            error(tooDeep("Dictionary copied by " + macro.text + " into '" + key.text + "'"),
+                  macro.line, d, key.text);
+        }
+    }
+
+    //- A number that does not fit a double (1e999) is read as inf by strtod:
+    //  an error at the entry, as no entry of a case can mean an infinite value
+    void checkNumbers(const dictionary& d, const token& key, const std::vector<token>& tokens) const
+    {
+        for (const token& t : tokens)
+        {
+            if (t.type == token::Type::number && !std::isfinite(t.number))
+            {
+                error("Number " + t.text + " in entry '" + key.text + "' at line "
+                      + std::to_string(t.line) + " is out of range: it does not fit a double"
+                      " (largest magnitude about 1.8e308)", t.line, d, key.text);
+            }
+        }
     }
 
     //- Tokens up to the ';' outside ( ) and { }
@@ -361,6 +440,10 @@ private:
 
             if (isPunct(t, '(') || isPunct(t, '{'))
             {
+                if (open.size() >= std::size_t(maxNestingDepth))
+                {
+                    error(tooDeep("Brackets in " + what), t.line, d, key.text);
+                }
                 open.push_back(&t);
             }
             else if (isPunct(t, ')') || isPunct(t, '}'))
@@ -479,8 +562,13 @@ private:
     }
 
     //- Expand $name and ${name} in a string (names: letters, digits . : _)
-    std::string expandString(const dictionary& d, const std::string& s, int line) const
+    std::string expandString(const dictionary& d, const std::string& s, int line,
+                             int depth = 0) const
     {
+        if (depth > maxNestingDepth)
+        {
+            error(tooDeep("Macros ${...} in \"" + s.substr(0, 40) + "...\""), line, d);
+        }
         std::string out;
         std::size_t i = 0;
         while (i < s.size())
@@ -498,7 +586,7 @@ private:
                 {
                     error("Missing '}' in \"" + s + "\"", line, d);
                 }
-                name = expandString(d, s.substr(i + 2, close - i - 2), line);
+                name = expandString(d, s.substr(i + 2, close - i - 2), line, depth + 1);
                 i = close + 1;
             }
             else
@@ -543,6 +631,7 @@ private:
             error("Attempt to use primitive entry '" + macroName(d, t)
                   + "' as a sub-dictionary (" + t.text + ")", t.line, d);
         }
+        checkCopyDepth(d, t, t, source->dict(), 0);
         dictionary copy(source->dict());
         for (auto& e : copy.entries_)
         {
@@ -618,7 +707,8 @@ private:
         {
             if (optional) return;
             error("Cannot open include file \"" + file.string()
-                  + "\" while reading dictionary \"" + d.name() + "\"", t.line, d);
+                  + "\" while reading dictionary \"" + d.name() + "\""
+                  + unreadableReason(file), t.line, d);
         }
         readIncluded(d, text, file.string(), t.line);
     }
@@ -643,15 +733,24 @@ private:
 
     void readIncluded(dictionary& d, const std::string& text, const std::string& file, int line)
     {
-        if (ctx_.includeDepth >= maxIncludeDepth)
+        std::vector<std::string>& stack = ctx_.includeStack;
+        const fs::path id = fileId(file);
+        const bool recursive =
+            std::find(ctx_.includeIds.begin(), ctx_.includeIds.end(), id) != ctx_.includeIds.end();
+        if (recursive || stack.size() > std::size_t(maxIncludeDepth))
         {
-            error("#include nested more than " + std::to_string(maxIncludeDepth)
-                  + " levels deep (does \"" + file + "\" include itself?)", line, d);
+            std::string chain;
+            for (const std::string& f : stack) chain += "\"" + f + "\" -> ";
+            error("#include nested more than " + std::to_string(maxIncludeDepth) + " levels deep"
+                  + (recursive ? ": a file includes itself, which never ends (" : " (")
+                  + chain + "\"" + file + "\")", line, d);
         }
-        ++ctx_.includeDepth;
+        stack.push_back(file);
+        ctx_.includeIds.push_back(id);
         Parser included(ctx_, text, file, true);
         included.readInto(d);
-        --ctx_.includeDepth;
+        ctx_.includeIds.pop_back();
+        stack.pop_back();
     }
 
     //- "#remove key", "#remove "regex"", "#remove (k1 "k.*")"
@@ -685,6 +784,7 @@ private:
             d.entries_.erase(std::remove_if(d.entries_.begin(), d.entries_.end(), matches),
                              d.entries_.end());
         }
+        d.entriesChanged();
     }
 
     InputMode readInputMode(const dictionary& d, const token& t)
@@ -731,6 +831,8 @@ void parseDictionaryText(dictionary& top,
     const fs::path absoluteCase = fs::absolute(caseDir, ec);
     ctx.caseDir = (ec ? caseDir : absoluteCase).lexically_normal();
     if (ctx.caseDir.filename().empty()) ctx.caseDir = ctx.caseDir.parent_path();   // "x/." -> "x"
+    ctx.includeStack.push_back(fileName);
+    ctx.includeIds.push_back(fileId(fileName));
     Parser(ctx, text, fileName, false).readInto(top);
     top.reparent();
 }
