@@ -75,6 +75,22 @@ void argList::parse()
         printHelp(std::cout);
         std::exit(0);
     }
+    // copies started by mpirun without -parallel would each run the whole case
+    // serially, all writing the same files
+    const auto envInt = [](std::initializer_list<const char*> names)
+    {
+        for (const char* n : names) if (const char* v = std::getenv(n)) return std::atoi(v);
+        return -1;
+    };
+    const int launched = envInt({"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "MV2_COMM_WORLD_SIZE"});
+    if (launched > 1 && !found("parallel"))
+    {
+        if (envInt({"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK", "MV2_COMM_WORLD_RANK"}) <= 0)
+            std::cerr << "\n--> FOAM FATAL ERROR:\n" << exe_ << " started by mpirun on " << launched
+                      << " ranks without -parallel: add -parallel (mpirun -np " << launched << " " << exe_
+                      << " -parallel), or run it without mpirun\n\nFOAM exiting\n\n";
+        std::exit(1);
+    }
     if (positional_.size() != args_.size())
     {
         std::cerr << "\n--> FOAM FATAL ERROR:\nWrong number of arguments: expected " << args_.size()

@@ -4,6 +4,11 @@
 #include "error.H"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <iostream>
+#include <new>
+#include <system_error>
 
 namespace sph
 {
@@ -116,6 +121,84 @@ void fatalIOError(const std::string& message,
                   const std::string& function)
 {
     throw FatalError(message, where, entry, validChoices, function);
+}
+
+
+std::string fileErrorMessage(const std::string& action, const std::filesystem::path& path, int err)
+{
+    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : path;
+    std::string fix;
+    switch (err)
+    {
+        case EROFS:
+            fix = "the file system is mounted read-only: run the case on a writable one (copy the case), or "
+                  "remount it read-write";
+            break;
+        case ENOSPC:
+        case EDQUOT:
+            fix = "the file system is full (df " + dir.string() + "): free space, or write less (a larger "
+                  "writeInterval, purgeWrite, particleFormats (vtkhdf) in system/controlDict)";
+            break;
+        case EACCES:
+        case EPERM:
+            fix = "no permission: check the owner and mode of " + dir.string() + " (ls -ld)";
+            break;
+        case ENOENT:
+            fix = "a directory on the path does not exist: check the case directory";
+            break;
+        default:
+            fix = "check the file system of " + dir.string();
+    }
+    return "cannot " + action + " " + path.string() + ": " + std::strerror(err) + "\n" + fix;
+}
+
+
+FatalError toFatalError(const std::exception_ptr& e)
+{
+    try
+    {
+        std::rethrow_exception(e);
+    }
+    catch (const FatalError& err)
+    {
+        return err;
+    }
+    catch (const std::filesystem::filesystem_error& err)
+    {
+        // "filesystem error: cannot create directories: Read-only file system [path]":
+        // a read (open, status, iterate) or else a write
+        const std::string what = err.what();
+        const bool read = what.find("status") != std::string::npos || what.find("open dir") != std::string::npos
+                       || what.find("iterat") != std::string::npos;
+        const std::filesystem::path p = err.path1().empty() ? err.path2() : err.path1();
+        return FatalError(fileErrorMessage(read ? "read" : "write", p, err.code().value()), "main");
+    }
+    catch (const std::bad_alloc&)
+    {
+        return FatalError("out of memory: the case needs more memory than this machine gives the process; run "
+                          "it in parallel (more ranks), on a coarser lattice, or with a larger memory limit",
+                          "main");
+    }
+    catch (const std::system_error& err)
+    {
+        return FatalError(std::string("system error: ") + err.what() + " (" + err.code().message() + ")", "main");
+    }
+    catch (const std::exception& err)
+    {
+        return FatalError(std::string("unexpected error: ") + err.what(), "main");
+    }
+    catch (...)
+    {
+        return FatalError("unexpected error of an unknown kind", "main");
+    }
+}
+
+
+int fatalExit()
+{
+    std::cout.flush();
+    toFatalError(std::current_exception()).report(std::cerr);
+    return 1;
 }
 
 

@@ -20,6 +20,8 @@
 \*---------------------------------------------------------------------------*/
 #pragma once
 
+#include <exception>
+#include <filesystem>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -74,6 +76,22 @@ private:
                                const std::string& entry,
                                const std::vector<std::string>& validChoices = {},
                                const std::string& function = "");
+
+//- "cannot write <path>: <cause of errno>. <fix>": the message of a failed file
+//  operation (action: "write", "read", "create", ...), with the fix for the usual
+//  causes (read-only or full file system, no permission)
+std::string fileErrorMessage(const std::string& action, const std::filesystem::path& path, int err);
+
+//- Any exception as a FatalError: a FatalError as it is; a filesystem_error
+//  naming its path and the system's cause; bad_alloc as out of memory; any
+//  other std::exception with its text
+FatalError toFatalError(const std::exception_ptr& e);
+
+//- The one handler of every application's main (a function-try-block):
+//      int main(int argc, char** argv) try { ... } catch (...) { return fatalExit(); }
+//  reports the current exception in OpenFOAM's layout and returns the exit code
+//  1 (a parallel run: Pstream::fatalExit)
+int fatalExit();
 
 //- Non-fatal warning in OpenFOAM's layout ("--> FOAM Warning :") on the given stream
 void warning(std::ostream& os, const std::string& message, const std::string& function = "");

@@ -211,9 +211,9 @@ long long rankWeight(const std::vector<scalar>& cost)
 } // namespace
 
 int main(int argc, char** argv)
+try
 {
-    for (int i = 1; i < argc; ++i)
-        if (std::string(argv[i]) == "-parallel") { Pstream::init(argc, argv); break; }
+    Pstream::start(argc, argv);
     static nullBuffer nullBuf;             // outlives main: cout is flushed at exit
     if (!Pstream::master()) std::cout.rdbuf(&nullBuf);
     argList args(argc, argv, "sphFoam", "Weakly-compressible multiphase SPH solver for liquid atomization");
@@ -370,6 +370,7 @@ int main(int argc, char** argv)
                            << " (limited by " << limiter << "): the run would blow up. Set adjustTimeStep yes "
                            "or deltaT <= " << dtStable << " in system/controlDict", "sphFoam");
             if (steps == 0) dtReference = dtStable;
+            const std::string limitedBy = rt.limitedBy(dt, dtStable, limiter);
             solver.step(dt);
             rt.advance(dt);
             solver.setTime(rt.value());
@@ -420,7 +421,7 @@ int main(int argc, char** argv)
                 const double frac = (rt.value() - tStart)/std::max(rt.endTime() - tStart, 1e-300);
                 const double eta = frac > 0 ? (wall - loopClock0)*(1 - frac)/frac : 0;
                 std::cout << "Time = " << rt.timeName(rt.value()) << "  (step " << rt.timeIndex() << ")\n"
-                          << "deltaT = " << dtLast << "  limited by " << (dt < dtStable ? "write/end time alignment" : limiter) << "\n"
+                          << "deltaT = " << dtLast << "  limited by " << limitedBy << "\n"
                           << "Particles: fluid " << s.nFluid << "  wall " << s.nWall << "  ghost " << s.nGhost
                           << "  pairs " << s.nPairs << "\n"
                           << "max|U| = " << s.maxU << "  max|a| = " << s.maxA << "  rho/rho0 in ["
@@ -507,18 +508,13 @@ int main(int argc, char** argv)
                 {
                     // one whole file per time, written by all ranks together (parallel HDF5, MPI-IO)
                     writeTimeDirectory(caseDir, name, P, meta, true, rt.writeVtp(), true);
-                    if (Pstream::master())
-                    {
-                        rt.purge(listTimes(caseDir));
-                        writeSeriesIndices(caseDir);
-                    }
+                    if (Pstream::master()) removeTimes(caseDir, rt.purgeable(listTimes(caseDir)));
                     Pstream::barrier();
                 }
                 else
                 {
                     writeTimeDirectory(caseDir, name, P, meta, true, rt.writeVtp());
-                    rt.purge(listTimes(caseDir));
-                    writeSeriesIndices(caseDir);
+                    removeTimes(caseDir, rt.purgeable(listTimes(caseDir)));
                 }
                 lastWrite = name;
                 std::cout << "Writing time " << name << "\n" << std::endl;
@@ -543,36 +539,14 @@ int main(int argc, char** argv)
         std::cout << "ExecutionTime = " << cpuSeconds() << " s  ClockTime = " << std::lround(clockSeconds())
                   << " s\n\nEnd\n\n";
     }
-    catch (const FatalError& e)
+    catch (...)
     {
-        std::cout.flush();
-        if (Pstream::parRun())
-        {
-            // an error every rank meets (a dictionary, a reduced check) is printed
-            // once, by the master, which then ends the job; a rank that meets one
-            // alone prints it with its number
-            if (!Pstream::master())
-            {
-                std::this_thread::sleep_for(std::chrono::seconds(2));
-                std::cerr << "[processor " << Pstream::myProcNo() << "]\n";
-            }
-            e.report(std::cerr);
-            std::cerr.flush();
-            Pstream::abort(1);
-        }
-        e.report(std::cerr);
-        return 1;
-    }
-    catch (const std::exception& e)
-    {
-        // not one of ours (file system, bad allocation): still end every rank
-        std::cout.flush();
-        std::cerr << "\n--> FOAM FATAL ERROR: " << (Pstream::parRun() ? "[processor " + std::to_string(Pstream::myProcNo())
-                                                                       + "] " : std::string()) << e.what() << "\n\nFOAM exiting\n";
-        std::cerr.flush();
-        if (Pstream::parRun()) Pstream::abort(1);
-        return 1;
+        return Pstream::fatalExit();
     }
     Pstream::finalize();
     return 0;
+}
+catch (...)
+{
+    return Pstream::fatalExit();
 }

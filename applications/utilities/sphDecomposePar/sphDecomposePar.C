@@ -13,9 +13,14 @@ Description
     taken from the first selected time and used for every selected time, so a
     particle's processor follows from its position.
 
-    Existing processor directories are a fatal error unless -force (removes
-    them first). The log gives each processor's particle counts and box, and
-    the imbalance (largest weight over the mean).
+    Each processor file also records the case's total particle count (nTotal),
+    which sphReconstructPar checks. Existing processor directories are a fatal
+    error unless -force (replaces them). The processor directories are written
+    hidden (.processorN.tmp<pid>) and renamed into place only when all of them
+    are complete, so a failed decomposition (a full disk) leaves the case as it
+    was. More subdomains than particles, or a subdomain without particles, are
+    fatal. The log gives each processor's particle counts and box, and the
+    imbalance (largest weight over the mean).
 \*---------------------------------------------------------------------------*/
 #include "argList.H"
 #include "decomposition.H"
@@ -27,11 +32,13 @@ Description
 
 #include <iomanip>
 #include <iostream>
+#include <unistd.h>
 
 using namespace sph;
 namespace fs = std::filesystem;
 
 int main(int argc, char** argv)
+try
 {
     argList args(argc, argv, "sphDecomposePar",
                  "Decompose a case's particles into processor directories (system/decomposeParDict)");
@@ -39,7 +46,6 @@ int main(int argc, char** argv)
     args.addBoolOption("force", "Remove existing processor directories first");
     args.parse();
     printBanner(std::cout, args);
-    try
     {
         const fs::path& caseDir = args.casePath();
         runTime rt(caseDir);
@@ -50,14 +56,10 @@ int main(int argc, char** argv)
         std::vector<fs::path> existing;
         for (const auto& e : fs::directory_iterator(caseDir))
             if (e.is_directory() && e.path().filename().string().rfind("processor", 0) == 0) existing.push_back(e.path());
-        if (!existing.empty())
-        {
-            if (!args.found("force"))
-                fatalError(msg() << "Case " << caseDir << " is already decomposed (" << existing.size()
-                           << " processor directories): remove them, or use -force to replace them",
-                           "sphDecomposePar");
-            for (const auto& p : existing) fs::remove_all(p);
-        }
+        if (!existing.empty() && !args.found("force"))
+            fatalError(msg() << "Case " << caseDir << " is already decomposed (" << existing.size()
+                       << " processor directories): remove them, or use -force to replace them",
+                       "sphDecomposePar");
 
         const auto times = selectTimes(args, listTimes(caseDir), timeDefault::first);
         if (times.empty())
@@ -66,6 +68,16 @@ int main(int argc, char** argv)
         std::cout << "Decomposing into " << dec.nProcs() << " processors by " << dec.method() << ", "
                   << times.size() << " time(s)\n\n";
         std::vector<int> proc;
+        // hidden until every processor directory is complete
+        const std::string pid = std::to_string(::getpid());
+        std::vector<fs::path> staged;
+        for (int p = 0; p < dec.nProcs(); ++p)
+            staged.push_back(caseDir / (".processor" + std::to_string(p) + ".tmp" + pid));
+        struct removeStaged
+        {
+            const std::vector<fs::path>& dirs;
+            ~removeStaged() { std::error_code ec; for (const auto& d : dirs) fs::remove_all(d, ec); }
+        } cleanup{staged};
         for (std::size_t it = 0; it < times.size(); ++it)
         {
             const auto& [t, name] = times[it];
@@ -73,7 +85,15 @@ int main(int argc, char** argv)
             particleFileMeta meta;
             readParticleFile(caseDir / name / "particles.hdf", P, meta);
             P.nOwned = P.size();
-            if (it == 0) proc = dec.decompose(P);
+            if (it == 0)
+            {
+                if (label(P.size()) < dec.nProcs())
+                    fatalIOError(msg() << "numberOfSubdomains " << dec.nProcs() << " exceeds the " << P.size()
+                                 << " particles of " << (caseDir / name / "particles.hdf")
+                                 << ": give at most that many subdomains (a few thousand particles each is usual)",
+                                 dict.location("numberOfSubdomains"), dict.scopedKey("numberOfSubdomains"));
+                proc = dec.decompose(P);
+            }
             else
             {
                 // the first time's boxes: a particle's processor from its position
@@ -82,6 +102,12 @@ int main(int argc, char** argv)
             }
             std::vector<std::vector<std::uint32_t>> members(dec.nProcs());
             for (std::size_t i = 0; i < P.size(); ++i) members[proc[i]].push_back(std::uint32_t(i));
+            for (int p = 0; p < dec.nProcs() && it == 0; ++p)
+                if (members[p].empty())
+                    fatalIOError(msg() << "subdomain " << p << " of " << dec.nProcs() << " (" << dec.method()
+                                 << ") holds no particle of " << (caseDir / name / "particles.hdf")
+                                 << ": use fewer subdomains, or another method or n (rcb balances any number)",
+                                 dict.location("numberOfSubdomains"), dict.scopedKey("numberOfSubdomains"));
             std::cout << "Time = " << name << "  (" << P.size() << " particles)\n";
             double maxW = 0, sumW = 0;
             for (int p = 0; p < dec.nProcs(); ++p)
@@ -95,10 +121,9 @@ int main(int argc, char** argv)
                 m.nProcessors = dec.nProcs();
                 const auto& b = dec.boxes()[p];
                 m.subdomain = {b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z};
-                const fs::path pdir = caseDir / ("processor" + std::to_string(p));
-                fs::create_directories(pdir);
-                writeTimeDirectory(pdir, name, Q, m, true, false);
-                writeSeriesIndices(pdir);
+                m.nTotal = label(P.size());
+                fs::create_directories(staged[p]);
+                writeTimeDirectory(staged[p], name, Q, m, true, false);
                 label nF = 0, nW = 0, nB = 0;
                 double w = 0;
                 for (std::size_t i = 0; i < Q.size(); ++i)
@@ -117,12 +142,14 @@ int main(int argc, char** argv)
             std::cout << "    imbalance (largest weight / mean, wall particles counted 1/4): "
                       << (sumW > 0 ? maxW/(sumW/dec.nProcs()) : 1.0) << "\n\n";
         }
+        // all written: replace the old processor directories by the new ones
+        for (const auto& p : existing) fs::remove_all(p);
+        for (int p = 0; p < dec.nProcs(); ++p) fs::rename(staged[p], caseDir / ("processor" + std::to_string(p)));
         std::cout << "End\n\n";
     }
-    catch (const FatalError& e)
-    {
-        e.report(std::cerr);
-        return 1;
-    }
     return 0;
+}
+catch (...)
+{
+    return fatalExit();
 }

@@ -241,16 +241,11 @@ int run(const Options& opts)
 
 
 int main(int argc, char** argv)
+try
 {
-    const Options opts = parseOptions(argc, argv);
-    try
-    {
-        return run(opts);
-    }
-    catch (const FatalError& err)
-    {
-        std::cout.flush();
-        err.report(std::cerr);
-        return 1;
-    }
+    return run(parseOptions(argc, argv));
+}
+catch (...)
+{
+    return fatalExit();
 }

@@ -20,12 +20,12 @@ Description
 using namespace sph;
 
 int main(int argc, char** argv)
+try
 {
     argList args(argc, argv, "sphSetParticles",
                  "Create the initial particles of a case from system/sphSetParticlesDict");
     args.parse();
     printBanner(std::cout, args);
-    try
     {
         const auto& caseDir = args.casePath();
         runTime rt(caseDir);
@@ -44,13 +44,11 @@ int main(int argc, char** argv)
         const std::string name = rt.timeName(rt.startTime());
         removeIncompleteWrites(caseDir);
         writeTimeDirectory(caseDir, name, P, meta, true, rt.writeVtp());
-        writeSeriesIndices(caseDir);
         std::cout << "\nWriting " << P.size() << " particles to " << (caseDir / name).string() << "\n\nEnd\n\n";
     }
-    catch (const FatalError& e)
-    {
-        e.report(std::cerr);
-        return 1;
-    }
     return 0;
+}
+catch (...)
+{
+    return fatalExit();
 }

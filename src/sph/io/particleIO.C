@@ -6,6 +6,8 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <array>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -64,16 +66,105 @@ struct rows
     rows single() const { return {0, hsize_t(!collective || Pstream::master() ? 1 : 0), 1, collective}; }
 };
 
+//- HDF5 quiet (its error stack goes into our message instead of HDF5-DIAG lines on
+//  stderr) and without its exit handler: after a failed close (a full disk) the
+//  handler flushed the half-closed file again at exit, and crashed
+void h5init()
+{
+    static const bool once = [] { H5dont_atexit(); H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); return true; }();
+    (void)once;
+}
+
+//- The first failure of this process's part of a write (empty: none)
+struct writeStatus
+{
+    std::string error;
+    void fail(const std::string& what) { if (error.empty()) error = what; }
+    bool ok() const { return error.empty(); }
+};
+
+//- The message of a failed write of file: errno's cause and fix if known, else the detail
+std::string writeError(const fs::path& file, int err, const std::string& detail)
+{
+    if (err) return fileErrorMessage("write", file, err) + (detail.empty() ? "" : " (" + detail + ")");
+    return "cannot write " + file.string() + ": " + detail + "\ncheck the file system of "
+           + file.parent_path().string();
+}
+
+//- The errno behind an MPI-IO error (its class; else errno, which the failed write left)
+int mpiErrno(int rc, int err)
+{
+    int cls = 0;
+    MPI_Error_class(rc, &cls);
+    if (cls == MPI_ERR_NO_SPACE) return ENOSPC;
+    if (cls == MPI_ERR_QUOTA) return EDQUOT;
+    if (cls == MPI_ERR_READ_ONLY) return EROFS;
+    if (cls == MPI_ERR_ACCESS) return EACCES;
+    if (cls == MPI_ERR_NO_SUCH_FILE) return ENOENT;
+    return err;
+}
+
+std::string mpiErrorText(int rc)
+{
+    char text[MPI_MAX_ERROR_STRING];
+    int len = 0;
+    MPI_Error_string(rc, text, &len);
+    return std::string(text, std::size_t(len));
+}
+
+//- The cause on HDF5's error stack: the errno of the failed system call (its
+//  sec2 driver's "errno = 28") or an MPI-IO error's text; the stack is cleared
+void h5cause(int& err, std::string& detail)
+{
+    struct found { int err = 0; std::string text; } f;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, [](unsigned, const H5E_error2_t* e, void* data) -> herr_t
+    {
+        found& f = *static_cast<found*>(data);
+        const std::string d = e->desc ? e->desc : "";
+        const auto p = d.find("errno = ");
+        if (p != std::string::npos && !f.err) f.err = std::atoi(d.c_str() + p + 8);
+        if (!d.empty()) f.text = d;     // the innermost (last) description
+        return 0;
+    }, &f);
+    H5Eclear2(H5E_DEFAULT);
+    if (f.err) err = f.err;
+    else if (f.text.find("MPI_ERR_NO_SPACE") != std::string::npos || f.text.find("space") != std::string::npos)
+        err = ENOSPC;
+    else if (f.text.find("READ_ONLY") != std::string::npos) err = EROFS;
+    detail = f.text;
+}
+
+//- A VTKHDF file being written: every HDF5 call's result is checked, the first
+//  failure kept. Nothing throws halfway: in a collective write every rank must
+//  make the same HDF5 calls, also after one of them failed
+struct h5out
+{
+    fs::path file;
+    writeStatus& st;
+    template<class I> I check(I rc, const char* what, const char* name = "")
+    {
+        if (rc < 0 && st.ok())
+        {
+            int err = errno;
+            std::string detail;
+            h5cause(err, detail);
+            st.fail(writeError(file, err, std::string("HDF5 failed to ") + what + " " + name
+                               + (detail.empty() ? "" : ": " + detail)));
+        }
+        return rc;
+    }
+};
+
 template<class T>
-void writeDataset(hid_t loc, const char* name, const T* data, const rows& r, hsize_t ncomp, const fs::path& file)
+void writeDataset(hid_t loc, const char* name, const T* data, const rows& r, hsize_t ncomp, h5out& o)
 {
     const hsize_t dims[2] = {r.N, ncomp};
-    h5 space(H5Screate_simple(ncomp > 1 ? 2 : 1, dims, nullptr), H5Sclose);
-    h5 ds(H5Dcreate2(loc, name, h5fileType<T>(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-    h5check(ds, std::string("create dataset ") + name, file);
+    h5 space(o.check(H5Screate_simple(ncomp > 1 ? 2 : 1, dims, nullptr), "create a dataspace for", name), H5Sclose);
+    h5 ds(o.check(H5Dcreate2(loc, name, h5fileType<T>(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                  "create dataset", name), H5Dclose);
     if (r.N*ncomp == 0) return;
-    herr_t rc;
-    if (!r.collective) rc = H5Dwrite(ds, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+    errno = 0;
+    if (!r.collective) o.check(H5Dwrite(ds, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write", name);
     else
     {
         const hsize_t start[2] = {r.off, 0}, count[2] = {r.n, ncomp}, mdims[2] = {std::max<hsize_t>(r.n, 1), ncomp};
@@ -84,64 +175,72 @@ void writeDataset(hid_t loc, const char* name, const T* data, const rows& r, hsi
         h5 dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
         H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
         const T dummy{};
-        rc = H5Dwrite(ds, h5type<T>(), mem, space, dxpl, r.n ? data : &dummy);
+        o.check(H5Dwrite(ds, h5type<T>(), mem, space, dxpl, r.n ? data : &dummy), "write", name);
     }
-    if (rc < 0) fatalError(std::string("HDF5 failed to write ") + name + " in " + file.string(), "particleIO");
 }
 
 template<class T>
-void writeVector(hid_t loc, const char* name, const std::vector<T>& v, const rows& r, const fs::path& file)
+void writeVector(hid_t loc, const char* name, const std::vector<T>& v, const rows& r, h5out& o)
 {
-    writeDataset(loc, name, v.data(), r, 1, file);
+    writeDataset(loc, name, v.data(), r, 1, o);
 }
 
 void writeTriple(hid_t loc, const char* name, const std::vector<double>& a, const std::vector<double>& b,
-                 const std::vector<double>& c, const rows& r, const fs::path& file)
+                 const std::vector<double>& c, const rows& r, h5out& o)
 {
     const std::size_t n = r.n;
     std::vector<double> buf(3*n);
     for (std::size_t i = 0; i < n; ++i) { buf[3*i] = a[i]; buf[3*i + 1] = b[i]; buf[3*i + 2] = c[i]; }
-    writeDataset(loc, name, buf.data(), r, 3, file);
+    writeDataset(loc, name, buf.data(), r, 3, o);
 }
 
-void writeFixedStringAttr(hid_t loc, const char* name, const std::string& value)
+void writeFixedStringAttr(hid_t loc, const char* name, const std::string& value, h5out& o)
 {
     h5 type(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(type, value.size());
     H5Tset_strpad(type, H5T_STR_NULLPAD);
     H5Tset_cset(type, H5T_CSET_ASCII);
     h5 space(H5Screate(H5S_SCALAR), H5Sclose);
-    h5 attr(H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    H5Awrite(attr, type, value.data());
+    h5 attr(o.check(H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT), "create attribute", name), H5Aclose);
+    o.check(H5Awrite(attr, type, value.data()), "write attribute", name);
 }
 
-void writeStringListAttr(hid_t loc, const char* name, const std::vector<std::string>& values)
+//- Variable-length UTF-8 strings
+hid_t stringType()
 {
-    h5 type(H5Tcopy(H5T_C_S1), H5Tclose);
+    const hid_t type = H5Tcopy(H5T_C_S1);
     H5Tset_size(type, H5T_VARIABLE);
     H5Tset_cset(type, H5T_CSET_UTF8);
+    return type;
+}
+
+void writeStringListAttr(hid_t loc, const char* name, const std::vector<std::string>& values, h5out& o)
+{
+    h5 type(stringType(), H5Tclose);
     const hsize_t n = values.size();
     h5 space(n ? H5Screate_simple(1, &n, nullptr) : H5Screate(H5S_NULL), H5Sclose);
-    h5 attr(H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    h5 attr(o.check(H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT), "create attribute", name), H5Aclose);
     std::vector<const char*> ptrs;
     for (const auto& s : values) ptrs.push_back(s.c_str());
-    if (n) H5Awrite(attr, type, ptrs.data());
+    if (n) o.check(H5Awrite(attr, type, ptrs.data()), "write attribute", name);
 }
 
 template<class T>
-void writeScalarAttr(hid_t loc, const char* name, T value)
+void writeScalarAttr(hid_t loc, const char* name, T value, h5out& o)
 {
     h5 space(H5Screate(H5S_SCALAR), H5Sclose);
-    h5 attr(H5Acreate2(loc, name, h5fileType<T>(), space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    H5Awrite(attr, h5type<T>(), &value);
+    h5 attr(o.check(H5Acreate2(loc, name, h5fileType<T>(), space, H5P_DEFAULT, H5P_DEFAULT), "create attribute", name),
+            H5Aclose);
+    o.check(H5Awrite(attr, h5type<T>(), &value), "write attribute", name);
 }
 
-void writeDoubleListAttr(hid_t loc, const char* name, const std::vector<double>& values)
+void writeDoubleListAttr(hid_t loc, const char* name, const std::vector<double>& values, h5out& o)
 {
     const hsize_t n = values.size();
     h5 space(n ? H5Screate_simple(1, &n, nullptr) : H5Screate(H5S_NULL), H5Sclose);
-    h5 attr(H5Acreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    if (n) H5Awrite(attr, H5T_NATIVE_DOUBLE, values.data());
+    h5 attr(o.check(H5Acreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), "create attribute", name),
+            H5Aclose);
+    if (n) o.check(H5Awrite(attr, H5T_NATIVE_DOUBLE, values.data()), "write attribute", name);
 }
 
 std::vector<double> readDoubleListAttr(hid_t loc, const char* name)
@@ -247,8 +346,10 @@ void fsyncPath(const fs::path& p)
 
 // ------------------------------------------------------------ VTKHDF
 
-void writeVTKHDF(const fs::path& file, particleFields& P, const particleFileMeta& meta, bool collective)
+void writeVTKHDF(const fs::path& file, particleFields& P, const particleFileMeta& meta, bool collective,
+                 writeStatus& st)
 {
+    h5out o{file, st};
     const std::size_t n = P.nOwned;
     rows r = rows::whole(n);
     h5 fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
@@ -263,79 +364,92 @@ void writeVTKHDF(const fs::path& file, particleFields& P, const particleFileMeta
         H5Pset_coll_metadata_write(fapl, true);
     }
     const bool last = !collective || Pstream::myProcNo() == Pstream::nProcs() - 1;
-    h5 f(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose);
-    h5check(f, "create file", file);
-
-    h5 root(H5Gcreate2(f, "VTKHDF", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-    const std::int64_t version[2] = {1, 0};
+    errno = 0;
+    h5 f(o.check(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), "create the file"), nullptr);
     {
-        const hsize_t two = 2;
-        h5 space(H5Screate_simple(1, &two, nullptr), H5Sclose);
-        h5 attr(H5Acreate2(root, "Version", H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-        H5Awrite(attr, H5T_NATIVE_INT64, version);
-    }
-    writeFixedStringAttr(root, "Type", "UnstructuredGrid");
-
-    const std::int64_t nn = std::int64_t(r.N);
-    writeDataset(root, "NumberOfPoints", &nn, r.single(), 1, file);
-    writeDataset(root, "NumberOfCells", &nn, r.single(), 1, file);
-    writeDataset(root, "NumberOfConnectivityIds", &nn, r.single(), 1, file);
-    writeTriple(root, "Points", P.x, P.y, P.z, r, file);
-    {
-        std::vector<std::int64_t> conn(n), offs(n + 1);
-        for (std::size_t i = 0; i < n; ++i) { conn[i] = std::int64_t(r.off + i); offs[i] = std::int64_t(r.off + i); }
-        offs[n] = nn;
-        writeVector(root, "Connectivity", conn, r, file);
-        // N + 1 offsets: the last rank writes the final one
-        writeVector(root, "Offsets", offs, rows{r.off, r.n + (last ? 1 : 0), r.N + 1, r.collective}, file);
-        std::vector<std::uint8_t> types(n, 1);   // VTK_VERTEX
-        writeVector(root, "Types", types, r, file);
-    }
-    {
-        h5 pd(H5Gcreate2(root, "PointData", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-        writeVector(pd, "id", P.id, r, file);
-        writeVector(pd, "kind", P.kind, r, file);
-        writeVector(pd, "phase", P.phase, r, file);
-        writeVector(pd, "patch", P.patch, r, file);
-        writeTriple(pd, "U", P.ux, P.uy, P.uz, r, file);
-        writeTriple(pd, "acceleration", P.ax, P.ay, P.az, r, file);
-        writeVector(pd, "rho", P.rho, r, file);
-        writeVector(pd, "p", P.p, r, file);
-        writeVector(pd, "mass", P.m, r, file);
-        writeVector(pd, "volume", P.V, r, file);
-        writeVector(pd, "drho", P.drho, r, file);
-    }
-    {
-        h5 fd(H5Gcreate2(root, "FieldData", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-        writeDataset(fd, "time", &meta.time, r.single(), 1, file);
-        writeDataset(fd, "timeIndex", &meta.timeIndex, r.single(), 1, file);
-    }
-    {
-        h5 g(H5Gcreate2(f, "sph4foam", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-        writeStringListAttr(g, "phases", meta.phases);
-        writeStringListAttr(g, "patches", meta.patches);
-        writeScalarAttr<std::int32_t>(g, "dimension", meta.dimension);
-        writeScalarAttr<double>(g, "dx", meta.dx);
-        writeScalarAttr<std::int32_t>(g, "evaluated", meta.evaluated ? 1 : 0);
-        writeScalarAttr<double>(g, "time", meta.time);
-        writeScalarAttr<std::int64_t>(g, "timeIndex", meta.timeIndex);
-        label nextId = meta.nextId >= 0 ? meta.nextId : idAfterLargest(P, P.nOwned);
-        if (collective) nextId = label(Pstream::reduceMax(double(nextId)));
-        writeScalarAttr<std::int64_t>(g, "nextId", nextId);
-        writeDoubleListAttr(g, "boundaryState", meta.boundaryState);
-        if (meta.processor >= 0)
+        h5 root(o.check(H5Gcreate2(f, "VTKHDF", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group", "VTKHDF"),
+                H5Gclose);
+        const std::int64_t version[2] = {1, 0};
         {
-            writeScalarAttr<std::int32_t>(g, "processor", meta.processor);
-            writeScalarAttr<std::int32_t>(g, "nProcessors", meta.nProcessors);
-            writeDoubleListAttr(g, "subdomain", meta.subdomain);
+            const hsize_t two = 2;
+            h5 space(H5Screate_simple(1, &two, nullptr), H5Sclose);
+            h5 attr(o.check(H5Acreate2(root, "Version", H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT),
+                            "create attribute", "Version"), H5Aclose);
+            o.check(H5Awrite(attr, H5T_NATIVE_INT64, version), "write attribute", "Version");
+        }
+        writeFixedStringAttr(root, "Type", "UnstructuredGrid", o);
+
+        const std::int64_t nn = std::int64_t(r.N);
+        writeDataset(root, "NumberOfPoints", &nn, r.single(), 1, o);
+        writeDataset(root, "NumberOfCells", &nn, r.single(), 1, o);
+        writeDataset(root, "NumberOfConnectivityIds", &nn, r.single(), 1, o);
+        writeTriple(root, "Points", P.x, P.y, P.z, r, o);
+        {
+            std::vector<std::int64_t> conn(n), offs(n + 1);
+            for (std::size_t i = 0; i < n; ++i) { conn[i] = std::int64_t(r.off + i); offs[i] = std::int64_t(r.off + i); }
+            offs[n] = nn;
+            writeVector(root, "Connectivity", conn, r, o);
+            // N + 1 offsets: the last rank writes the final one
+            writeVector(root, "Offsets", offs, rows{r.off, r.n + (last ? 1 : 0), r.N + 1, r.collective}, o);
+            std::vector<std::uint8_t> types(n, 1);   // VTK_VERTEX
+            writeVector(root, "Types", types, r, o);
+        }
+        {
+            h5 pd(o.check(H5Gcreate2(root, "PointData", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group",
+                          "PointData"), H5Gclose);
+            writeVector(pd, "id", P.id, r, o);
+            writeVector(pd, "kind", P.kind, r, o);
+            writeVector(pd, "phase", P.phase, r, o);
+            writeVector(pd, "patch", P.patch, r, o);
+            writeTriple(pd, "U", P.ux, P.uy, P.uz, r, o);
+            writeTriple(pd, "acceleration", P.ax, P.ay, P.az, r, o);
+            writeVector(pd, "rho", P.rho, r, o);
+            writeVector(pd, "p", P.p, r, o);
+            writeVector(pd, "mass", P.m, r, o);
+            writeVector(pd, "volume", P.V, r, o);
+            writeVector(pd, "drho", P.drho, r, o);
+        }
+        {
+            h5 fd(o.check(H5Gcreate2(root, "FieldData", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group",
+                          "FieldData"), H5Gclose);
+            writeDataset(fd, "time", &meta.time, r.single(), 1, o);
+            writeDataset(fd, "timeIndex", &meta.timeIndex, r.single(), 1, o);
+        }
+        {
+            h5 g(o.check(H5Gcreate2(f, "sph4foam", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group", "sph4foam"),
+                 H5Gclose);
+            writeStringListAttr(g, "phases", meta.phases, o);
+            writeStringListAttr(g, "patches", meta.patches, o);
+            writeScalarAttr<std::int32_t>(g, "dimension", meta.dimension, o);
+            writeScalarAttr<double>(g, "dx", meta.dx, o);
+            writeScalarAttr<std::int32_t>(g, "evaluated", meta.evaluated ? 1 : 0, o);
+            writeScalarAttr<double>(g, "time", meta.time, o);
+            writeScalarAttr<std::int64_t>(g, "timeIndex", meta.timeIndex, o);
+            label nextId = meta.nextId >= 0 ? meta.nextId : idAfterLargest(P, P.nOwned);
+            if (collective) nextId = label(Pstream::reduceMax(double(nextId)));
+            writeScalarAttr<std::int64_t>(g, "nextId", nextId, o);
+            writeDoubleListAttr(g, "boundaryState", meta.boundaryState, o);
+            if (meta.processor >= 0)
+            {
+                writeScalarAttr<std::int32_t>(g, "processor", meta.processor, o);
+                writeScalarAttr<std::int32_t>(g, "nProcessors", meta.nProcessors, o);
+                writeDoubleListAttr(g, "subdomain", meta.subdomain, o);
+                if (meta.nTotal >= 0) writeScalarAttr<std::int64_t>(g, "nTotal", meta.nTotal, o);
+            }
         }
     }
-    H5Fflush(f, H5F_SCOPE_GLOBAL);
+    // the data reach the file at the flush and the close: both checked
+    errno = 0;
+    if (f.id >= 0) o.check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush the file");
+    if (f.id >= 0) o.check(H5Fclose(f.id), "close the file");
+    f.id = -1;
 }
 
 // ------------------------------------------------------------ VTP (XML, raw appended)
 
-void writeVTP(const fs::path& file, particleFields& P, bool collective)
+//- The file's size when complete (checked before the time is committed)
+std::uint64_t writeVTP(const fs::path& file, particleFields& P, const particleFileMeta& meta, bool collective,
+                       writeStatus& st)
 {
     const std::size_t n = P.nOwned;
     // a collective file: this rank's rows [off, off + n) of N
@@ -374,6 +488,7 @@ void writeVTP(const fs::path& file, particleFields& P, bool collective)
     addScalar("p", P.p);
     addScalar("mass", P.m);
     addScalar("volume", P.V);
+    addScalar("drho", P.drho);
 
     array points{"Points", "Float64", 3, {}, sizeof(double)};
     {
@@ -402,8 +517,35 @@ void writeVTP(const fs::path& file, particleFields& P, bool collective)
     };
     xml << "<?xml version=\"1.0\"?>\n"
         << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-        << "  <PolyData>\n"
-        << "    <Piece NumberOfPoints=\"" << N << "\" NumberOfVerts=\"" << N
+        << "  <PolyData>\n";
+    {
+        // the .hdf's field data, VTK's TimeValue (what readers take the time from),
+        // and the phase names (the phase array's indices), inline in ASCII
+        std::ostringstream fd;
+        fd.precision(17);
+        fd << "    <FieldData>\n"
+           << "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">"
+           << meta.time << "</DataArray>\n"
+           << "      <DataArray type=\"Float64\" Name=\"time\" NumberOfTuples=\"1\" format=\"ascii\">"
+           << meta.time << "</DataArray>\n"
+           << "      <DataArray type=\"Int64\" Name=\"timeIndex\" NumberOfTuples=\"1\" format=\"ascii\">"
+           << meta.timeIndex << "</DataArray>\n";
+        if (!meta.phases.empty())
+        {
+            // a VTK string array in ASCII: each string's character codes, 0-terminated
+            fd << "      <DataArray type=\"String\" Name=\"phases\" NumberOfTuples=\"" << meta.phases.size()
+               << "\" format=\"ascii\">";
+            for (const auto& ph : meta.phases)
+            {
+                for (unsigned char c : ph) fd << int(c) << " ";
+                fd << "0 ";
+            }
+            fd << "</DataArray>\n";
+        }
+        fd << "    </FieldData>\n";
+        xml << fd.str();
+    }
+    xml << "    <Piece NumberOfPoints=\"" << N << "\" NumberOfVerts=\"" << N
         << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
         << "      <PointData>\n";
     for (const auto& a : pointData) header(a);
@@ -415,26 +557,46 @@ void writeVTP(const fs::path& file, particleFields& P, bool collective)
     xml << "      </Verts>\n    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _";
     const std::string footer = "\n  </AppendedData>\n</VTKFile>\n";
 
+    const std::string head = xml.str();
+    std::uint64_t total = head.size() + footer.size();
+    for (const auto& a : pointData) total += sizeof(std::uint64_t) + globalBytes(a);
+    for (const array* a : {&points, &conn, &offs}) total += sizeof(std::uint64_t) + globalBytes(*a);
+
     if (collective)
     {
         // the serial file's bytes exactly: the master writes the XML, each array's
-        // length and the footer, every rank its rows of each array (MPI-IO)
+        // length and the footer, every rank its rows of each array (MPI-IO). Every
+        // MPI call is checked; none throws halfway (MPI_File_close is collective)
+        auto mpiFail = [&](int rc, const char* what)
+        {
+            const int err = mpiErrno(rc, errno);
+            st.fail(writeError(file, err, std::string(what) + ": " + mpiErrorText(rc)));
+        };
         MPI_File fh;
-        if (MPI_File_open(MPI_COMM_WORLD, file.c_str(), MPI_MODE_CREATE | MPI_MODE_WRONLY, MPI_INFO_NULL, &fh)
-            != MPI_SUCCESS)
-            fatalError("Cannot write " + file.string() + " (MPI-IO)", "writeVTP");
-        MPI_File_set_size(fh, 0);
-        const std::string head = xml.str();
-        bool ok = true;
+        errno = 0;
+        int rc = MPI_File_open(MPI_COMM_WORLD, file.c_str(), MPI_MODE_CREATE | MPI_MODE_WRONLY, MPI_INFO_NULL, &fh);
+        if (rc != MPI_SUCCESS)
+        {
+            mpiFail(rc, "MPI_File_open");
+            return total;
+        }
+        if ((rc = MPI_File_set_size(fh, 0)) != MPI_SUCCESS) mpiFail(rc, "MPI_File_set_size");
         auto put = [&](std::uint64_t at, const void* data, std::size_t bytes)
         {
-            // in pieces of at most 1 GiB (MPI counts are int)
+            // in pieces of at most 1 GiB (MPI counts are int); a short write is a failure
             const char* c = static_cast<const char*>(data);
-            for (std::size_t done = 0; done < bytes && ok;)
+            for (std::size_t done = 0; done < bytes && st.ok();)
             {
                 const std::size_t k = std::min<std::size_t>(bytes - done, std::size_t(1) << 30);
-                MPI_Status st;
-                ok = MPI_File_write_at(fh, MPI_Offset(at + done), c + done, int(k), MPI_BYTE, &st) == MPI_SUCCESS;
+                MPI_Status status;
+                errno = 0;
+                const int w = MPI_File_write_at(fh, MPI_Offset(at + done), c + done, int(k), MPI_BYTE, &status);
+                int count = 0;
+                if (w == MPI_SUCCESS) MPI_Get_count(&status, MPI_BYTE, &count);
+                if (w != MPI_SUCCESS) mpiFail(w, "MPI_File_write_at");
+                else if (std::size_t(count) != k)
+                    st.fail(writeError(file, errno ? errno : ENOSPC, msg() << "MPI_File_write_at wrote " << count
+                                       << " of " << k << " bytes"));
                 done += k;
             }
         };
@@ -452,14 +614,18 @@ void writeVTP(const fs::path& file, particleFields& P, bool collective)
         raw(conn);
         raw(offs);
         if (Pstream::master()) put(base, footer.data(), footer.size());
-        MPI_File_close(&fh);
-        if (Pstream::reduceMin(ok ? 1.0 : 0.0) < 1) fatalError("Failed writing " + file.string() + " (disk full?)", "writeVTP");
-        return;
+        errno = 0;
+        if ((rc = MPI_File_close(&fh)) != MPI_SUCCESS) mpiFail(rc, "MPI_File_close");
+        return total;
     }
 
+    errno = 0;
     std::ofstream os(file, std::ios::binary);
-    if (!os) fatalError("Cannot write " + file.string(), "writeVTP");
-    const std::string head = xml.str();
+    if (!os)
+    {
+        st.fail(writeError(file, errno, "open"));
+        return total;
+    }
     os.write(head.data(), head.size());
     auto raw = [&](const array& a)
     {
@@ -473,7 +639,8 @@ void writeVTP(const fs::path& file, particleFields& P, bool collective)
     raw(offs);
     os << footer;
     os.close();
-    if (!os) fatalError("Failed writing " + file.string() + " (disk full?)", "writeVTP");
+    if (!os) st.fail(writeError(file, errno, "write"));
+    return total;
 }
 
 bool parseTimeName(const std::string& name, scalar& t)
@@ -484,6 +651,125 @@ bool parseTimeName(const std::string& name, scalar& t)
     return end && *end == '\0';
 }
 
+
+//- This rank's part of the files of a time in dir; the sizes the master checks
+std::uint64_t writeFiles(const fs::path& dir, particleFields& P, const particleFileMeta& meta, bool vtp,
+                         bool collective, writeStatus& st)
+{
+    h5init();
+    writeVTKHDF(dir / "particles.hdf", P, meta, collective, st);
+    return vtp ? writeVTP(dir / "particles.vtp", P, meta, collective, st) : 0;
+}
+
+//- The first error of any rank of a collective step (or this process's)
+std::string agreed(const writeStatus& st, bool collective)
+{
+    return collective ? Pstream::firstError(st.error) : st.error;
+}
+
+//- Run a step, its exception (a file-system error) kept as the status' failure
+template<class F>
+void guarded(writeStatus& st, F&& step)
+{
+    if (!st.ok()) return;
+    try { step(); }
+    catch (...) { st.fail(toFatalError(std::current_exception()).message()); }
+}
+
+//- The complete files of a time: the .hdf opens and holds N particles, the .vtp
+//  has its full size
+void checkFiles(const fs::path& dir, std::uint64_t N, std::uint64_t vtpBytes, writeStatus& st)
+{
+    const fs::path hdf = dir / "particles.hdf";
+    h5 f(H5Fopen(hdf.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    std::int64_t n = -1;
+    if (f.id >= 0)
+    {
+        h5 ds(H5Dopen2(f, "VTKHDF/NumberOfPoints", H5P_DEFAULT), H5Dclose);
+        if (ds.id < 0 || H5Dread(ds, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &n) < 0) n = -1;
+    }
+    H5Eclear2(H5E_DEFAULT);
+    if (n != std::int64_t(N))
+        st.fail(writeError(hdf, 0, msg() << "the written file does not read back with its " << N << " particles"));
+    const fs::path vtp = dir / "particles.vtp";
+    std::error_code ec;
+    if (vtpBytes && fs::file_size(vtp, ec) != vtpBytes)
+        st.fail(writeError(vtp, 0, msg() << "the written file has " << fs::file_size(vtp, ec) << " bytes, not "
+                           << vtpBytes));
+}
+
+//- Write text to file's temporary (.<name>.tmp<pid> beside it), flushed (SPH4FOAM_FSYNC)
+fs::path writeTemporary(const fs::path& file, const std::string& text, const std::string& pid)
+{
+    const fs::path tmp = file.parent_path() / ("." + file.filename().string() + ".tmp" + pid);
+    errno = 0;
+    std::ofstream os(tmp);
+    os << text;
+    os.close();
+    if (!os)
+    {
+        const int err = errno;
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        fatalError(writeError(tmp, err, "write"), "writeFileAtomic");
+    }
+    fsyncPath(tmp);
+    return tmp;
+}
+
+const char* const indexNames[2] = {"particles.hdf.series", "particles.pvd"};
+
+//- The text of particles.hdf.series and particles.pvd: the complete times of
+//  caseDir, with 'adding' (a time written and not yet in place, with a .vtp or
+//  not) and without 'dropping' (times about to be removed)
+std::array<std::string, 2> indexTexts(const fs::path& caseDir, const std::string& adding = "", bool addingVtp = false,
+                                      const std::vector<std::string>& dropping = {})
+{
+    struct entry { scalar t; std::string name; bool vtp; };
+    std::vector<entry> times;
+    for (const auto& [t, name] : listTimes(caseDir))
+        if (name != adding && std::find(dropping.begin(), dropping.end(), name) == dropping.end())
+            times.push_back({t, name, fs::exists(caseDir / name / "particles.vtp")});
+    scalar tAdd;
+    if (!adding.empty() && parseTimeName(adding, tAdd)) times.push_back({tAdd, adding, addingVtp});
+    std::stable_sort(times.begin(), times.end(), [](const entry& a, const entry& b) { return a.t < b.t; });
+    std::ostringstream js, pvd;
+    js.precision(17);
+    pvd.precision(17);
+    js << "{\n  \"file-series-version\" : \"1.0\",\n  \"files\" : [\n";
+    pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+        << "  <Collection>\n";
+    bool first = true;
+    for (const auto& e : times)
+    {
+        js << (first ? "" : ",\n") << "    { \"name\" : \"" << e.name << "/particles.hdf\", \"time\" : " << e.t << " }";
+        first = false;
+        if (e.vtp)
+            pvd << "    <DataSet timestep=\"" << e.t << "\" part=\"0\" file=\"" << e.name << "/particles.vtp\"/>\n";
+    }
+    js << "\n  ]\n}\n";
+    pvd << "  </Collection>\n</VTKFile>\n";
+    return {js.str(), pvd.str()};
+}
+
+//- Both indices replaced atomically (temporaries, then renames)
+void writeIndices(const fs::path& caseDir, const std::array<std::string, 2>& texts)
+{
+    const std::string pid = std::to_string(::getpid());
+    fs::path tmp[2];
+    try
+    {
+        for (int k = 0; k < 2; ++k) tmp[k] = writeTemporary(caseDir / indexNames[k], texts[k], pid);
+    }
+    catch (...)
+    {
+        std::error_code ec;
+        for (const auto& t : tmp) if (!t.empty()) fs::remove(t, ec);
+        throw;
+    }
+    for (int k = 0; k < 2; ++k) fs::rename(tmp[k], caseDir / indexNames[k]);
+}
+
 } // namespace
 
 void writeParticleFiles(const fs::path& dir, particleFields& P, const particleFileMeta& meta, bool vtkhdf, bool vtp,
@@ -491,13 +777,10 @@ void writeParticleFiles(const fs::path& dir, particleFields& P, const particleFi
 {
     // The restart state must always be written
     (void)vtkhdf;
-    writeVTKHDF(dir / "particles.hdf", P, meta, collective);
-    if (Pstream::master() || !collective) fsyncPath(dir / "particles.hdf");
-    if (vtp)
-    {
-        writeVTP(dir / "particles.vtp", P, collective);
-        if (Pstream::master() || !collective) fsyncPath(dir / "particles.vtp");
-    }
+    writeStatus st;
+    writeFiles(dir, P, meta, vtp, collective, st);
+    const std::string error = agreed(st, collective);
+    if (!error.empty()) fatalError(error, "writeParticleFiles");
 }
 
 void readParticleFile(const fs::path& file, particleFields& P, particleFileMeta& meta, std::size_t part,
@@ -506,7 +789,7 @@ void readParticleFile(const fs::path& file, particleFields& P, particleFileMeta&
     if (!fs::exists(file))
         fatalError("Cannot open particle file " + file.string() + ": run sphSetParticles first, or check "
                    "the start time", "readParticleFile");
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    h5init();
     h5 f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
     h5check(f, "open file (damaged or not HDF5)", file);
     h5 root(H5Gopen2(f, "VTKHDF", H5P_DEFAULT), H5Gclose);
@@ -554,48 +837,108 @@ void readParticleFile(const fs::path& file, particleFields& P, particleFileMeta&
     meta.processor = H5Aexists(g, "processor") > 0 ? readScalarAttr<std::int32_t>(g, "processor", file) : -1;
     meta.nProcessors = H5Aexists(g, "nProcessors") > 0 ? readScalarAttr<std::int32_t>(g, "nProcessors", file) : 0;
     meta.subdomain = readDoubleListAttr(g, "subdomain");
+    meta.nTotal = H5Aexists(g, "nTotal") > 0 ? label(readScalarAttr<std::int64_t>(g, "nTotal", file)) : -1;
 }
 
 void writeTimeDirectory(const fs::path& caseDir, const std::string& timeName, particleFields& P,
                         const particleFileMeta& meta, bool vtkhdf, bool vtp, bool collective)
 {
-    // a collective write: the master prepares the hidden directory (its pid names
-    // it), all ranks write into it, the master renames it
+    // Each step is checked on every rank and the ranks agree before the next one
+    // (a failure on any rank: no rename, the hidden files removed, the same error
+    // on every rank). The order: (1) the files into the hidden directory, (2)
+    // checked complete, (3) the new indices into temporaries, (4) the rename of
+    // the directory (the commit), (5) the renames of the indices. So an index
+    // never lists a time that is not there; a run killed between (4) and (5)
+    // leaves index temporaries, from which the next run rebuilds the indices
+    // (removeIncompleteWrites).
+    (void)vtkhdf;   // the restart state is always written
+    const bool root = !collective || Pstream::master();
     const std::string pid = collective ? Pstream::broadcast(std::to_string(::getpid())) : std::to_string(::getpid());
     const fs::path tmp = caseDir / ("." + timeName + ".tmp" + pid);
     const fs::path target = caseDir / timeName;
-    std::error_code ec;
-    if (!collective || Pstream::master())
+    const std::uint64_t N = collective ? std::uint64_t(Pstream::reduceSum((long long)P.nOwned)) : P.nOwned;
+    fs::path indexTmp[2];
+    writeStatus st;
+    auto abandon = [&](const std::string& error)
     {
-        fs::remove_all(tmp, ec);
-        fs::create_directories(tmp);
-        // keep any other files the user put in an existing time directory
-        if (fs::is_directory(target))
-            for (const auto& e : fs::directory_iterator(target))
+        if (root)
+        {
+            std::error_code ec;
+            fs::remove_all(tmp, ec);
+            for (const auto& t : indexTmp) if (!t.empty()) fs::remove(t, ec);
+        }
+        fatalError(error + "\nTime " + timeName + " was not written: " + caseDir.string()
+                   + " holds the times written before, unchanged", "writeTimeDirectory");
+    };
+    auto check = [&]() { const std::string e = agreed(st, collective); if (!e.empty()) abandon(e); };
+
+    if (root)
+        guarded(st, [&]
+        {
+            std::error_code ec;
+            fs::remove_all(tmp, ec);
+            fs::create_directories(tmp);
+            // keep any other files the user put in an existing time directory
+            if (fs::is_directory(target))
+                for (const auto& e : fs::directory_iterator(target))
+                {
+                    const auto fn = e.path().filename().string();
+                    if (fn != "particles.hdf" && fn != "particles.vtp")
+                        fs::copy(e.path(), tmp / fn, fs::copy_options::recursive);
+                }
+        });
+    check();
+    std::uint64_t vtpBytes = 0;
+    guarded(st, [&] { vtpBytes = writeFiles(tmp, P, meta, vtp, collective, st); });
+    check();
+    if (root)
+        guarded(st, [&]
+        {
+            checkFiles(tmp, N, vtpBytes, st);
+            if (!st.ok()) return;
+            fsyncPath(tmp / "particles.hdf");
+            if (vtp) fsyncPath(tmp / "particles.vtp");
+            fsyncPath(tmp);
+            const auto texts = indexTexts(caseDir, timeName, vtp);
+            for (int k = 0; k < 2; ++k) indexTmp[k] = writeTemporary(caseDir / indexNames[k], texts[k], pid);
+        });
+    check();
+    if (root)
+    {
+        // a termination signal waits until the renames are done
+        Pstream::noInterrupt commit;
+        guarded(st, [&]
+        {
+            if (fs::exists(target))
             {
-                const auto fn = e.path().filename().string();
-                if (fn != "particles.hdf" && fn != "particles.vtp") fs::copy(e.path(), tmp / fn, fs::copy_options::recursive);
+                const fs::path old = caseDir / ("." + timeName + ".old" + pid);
+                std::error_code ec;
+                fs::remove_all(old, ec);
+                fs::rename(target, old);
+                fs::rename(tmp, target, ec);
+                if (ec)
+                {
+                    fs::rename(old, target);
+                    throw fs::filesystem_error("cannot rename", tmp, target, ec);
+                }
+                fs::remove_all(old, ec);
             }
+            else fs::rename(tmp, target);
+        });
+        if (st.ok())
+        {
+            fsyncPath(caseDir);
+            guarded(st, [&] { for (int k = 0; k < 2; ++k) fs::rename(indexTmp[k], caseDir / indexNames[k]); });
+            if (!st.ok())
+                st.error += "\nTime " + timeName + " was written, the indices not yet: the next run rebuilds them";
+        }
     }
-    if (collective) Pstream::barrier();
-    writeParticleFiles(tmp, P, meta, vtkhdf, vtp, collective);
-    if (collective)
+    const std::string error = agreed(st, collective);
+    if (!error.empty())
     {
-        Pstream::barrier();
-        if (!Pstream::master()) { Pstream::barrier(); return; }
+        if (fs::exists(target) && !fs::exists(tmp)) fatalError(error, "writeTimeDirectory");
+        abandon(error);
     }
-    fsyncPath(tmp);
-    if (fs::exists(target))
-    {
-        const fs::path old = caseDir / ("." + timeName + ".old" + pid);
-        fs::remove_all(old, ec);
-        fs::rename(target, old);
-        fs::rename(tmp, target);
-        fs::remove_all(old, ec);
-    }
-    else fs::rename(tmp, target);
-    fsyncPath(caseDir);
-    if (collective) Pstream::barrier();
 }
 
 std::vector<std::pair<scalar, std::string>> listTimes(const fs::path& caseDir)
@@ -615,43 +958,27 @@ std::vector<std::pair<scalar, std::string>> listTimes(const fs::path& caseDir)
 
 void writeFileAtomic(const fs::path& file, const std::string& text)
 {
-    const fs::path tmp = file.parent_path() / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
-    {
-        std::ofstream os(tmp);
-        os << text;
-        os.close();
-        if (!os) fatalError("Cannot write " + tmp.string(), "writeFileAtomic");
-    }
-    fsyncPath(tmp);
-    fs::rename(tmp, file);
+    fs::rename(writeTemporary(file, text, std::to_string(::getpid())), file);
 }
 
 void writeSeriesIndices(const fs::path& caseDir)
 {
-    const auto times = listTimes(caseDir);
-    std::ostringstream js, pvd;
-    js.precision(17);
-    pvd.precision(17);
-    js << "{\n  \"file-series-version\" : \"1.0\",\n  \"files\" : [\n";
-    pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
-        << "  <Collection>\n";
-    bool first = true;
-    for (const auto& [t, name] : times)
-    {
-        js << (first ? "" : ",\n") << "    { \"name\" : \"" << name << "/particles.hdf\", \"time\" : " << t << " }";
-        first = false;
-        if (fs::exists(caseDir / name / "particles.vtp"))
-            pvd << "    <DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << name << "/particles.vtp\"/>\n";
-    }
-    js << "\n  ]\n}\n";
-    pvd << "  </Collection>\n</VTKFile>\n";
-    writeFileAtomic(caseDir / "particles.hdf.series", js.str());
-    writeFileAtomic(caseDir / "particles.pvd", pvd.str());
+    writeIndices(caseDir, indexTexts(caseDir));
+}
+
+void removeTimes(const fs::path& caseDir, const std::vector<std::string>& names)
+{
+    if (names.empty()) return;
+    // the indices first: they never list a time that is gone
+    writeIndices(caseDir, indexTexts(caseDir, "", false, names));
+    std::error_code ec;
+    for (const auto& name : names) fs::remove_all(caseDir / name, ec);
 }
 
 int removeIncompleteWrites(const fs::path& caseDir)
 {
-    // ".<time>.tmp<pid>": an interrupted write, never complete: remove.
+    // ".<time>.tmp<pid>": an interrupted write, never complete: remove (also an
+    // index's temporary: the indices are then rebuilt from the complete times).
     // ".<time>.old<pid>": the previous version of a time being replaced; if the
     // replacement did not arrive it is the valid copy: restore it.
     int n = 0;
@@ -669,14 +996,15 @@ int removeIncompleteWrites(const fs::path& caseDir)
             const fs::path target = caseDir / name.substr(1, posOld - 1);
             if (!fs::exists(target)) fs::rename(path, target, ec);
             else fs::remove_all(path, ec);
-            ++n;
+            n += !ec;
         }
         else if (posTmp != std::string::npos)
         {
             fs::remove_all(path, ec);
-            ++n;
+            n += !ec;
         }
     }
+    if (n) writeSeriesIndices(caseDir);
     return n;
 }
 

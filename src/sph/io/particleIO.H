@@ -15,9 +15,12 @@ Description
                                route to a time series)
 
     Writes are atomic: a time is written into a hidden <case>/.<time>.tmp<pid>/
-    directory, flushed, then renamed to <case>/<time>/; a run killed during a write
-    leaves the previous times intact (and the hidden directory, which the next run
-    removes). Index files are written to a temporary and renamed.
+    directory, checked complete (the .hdf reads back, the .vtp has its size), the
+    new indices into temporaries, then the directory renamed to <case>/<time>/ and
+    the indices over the old ones: an index never lists a time that is not there.
+    A run killed during a write leaves the previous times intact (and the hidden
+    files, which the next run removes, rebuilding the indices). fsync only with
+    SPH4FOAM_FSYNC=1 (durability against power loss, not needed against a kill).
 
     Point arrays: id (int64), kind, phase, patch (int32), U, acceleration (3 x double),
     rho, p, mass, volume, drho (double). FieldData: time, timeIndex. Group /sph4foam
@@ -26,7 +29,15 @@ Description
     and nextId (the next unique particle id: ids are never reused, also after the
     particle with the largest id is deleted; files without it: 1 + the largest id)
     and boundaryState (doubles the open boundaries carry across a restart); a
-    processor file of a decomposed case also processor, nProcessors and subdomain.
+    processor file of a decomposed case also processor, nProcessors, subdomain and
+    nTotal (the particles of all processors). The .vtp has the same point arrays,
+    and FieldData TimeValue (VTK readers' time), time, timeIndex and phases (the
+    phase names: VTKHDF readers take no strings, so the .hdf has them as the
+    /sph4foam attribute phases).
+
+    Write errors (a full disk, a read-only file system) on any rank of a write are
+    a FOAM FATAL error naming the file and the cause, on every rank together; the
+    time is then not committed and its hidden directory removed.
 \*---------------------------------------------------------------------------*/
 #pragma once
 
@@ -62,6 +73,9 @@ struct particleFileMeta
     //  a whole case. /sph4foam attributes processor, nProcessors, subdomain
     int processor = -1, nProcessors = 0;
     std::vector<double> subdomain;
+    //- A processor file's whole case: the particles of all processors together
+    //  (/sph4foam attribute nTotal, -1: not known), for sphReconstructPar's check
+    label nTotal = -1;
 };
 
 //- Write particles [0, nOwned) to <dir>/particles.hdf (and .vtp if asked).
@@ -91,7 +105,11 @@ std::vector<std::pair<scalar, std::string>> listTimes(const std::filesystem::pat
 //- Rewrite particles.hdf.series and particles.pvd from the written times
 void writeSeriesIndices(const std::filesystem::path& caseDir);
 
-//- Remove leftovers of an interrupted write (hidden .*.tmp* directories)
+//- Remove written times: the indices are rewritten without them first
+void removeTimes(const std::filesystem::path& caseDir, const std::vector<std::string>& names);
+
+//- Remove leftovers of an interrupted write (hidden .*.tmp* directories and index
+//  temporaries; the indices are then rebuilt); the number removed or restored
 int removeIncompleteWrites(const std::filesystem::path& caseDir);
 
 //- Write text to a file atomically (temporary + rename)

@@ -4,7 +4,13 @@
 #include <mpi.h>
 #include <algorithm>
 #include <chrono>
+#include <csignal>
+#include <cstring>
+#include <iostream>
 #include <numeric>
+#include <thread>
+#include <sys/prctl.h>
+#include <unistd.h>
 
 namespace sph
 {
@@ -45,6 +51,99 @@ void check(int rc, const char* what)
 {
     if (rc != MPI_SUCCESS) fatalError(std::string("MPI call failed: ") + what, "Pstream");
 }
+}
+
+namespace
+{
+volatile std::sig_atomic_t commitDepth = 0, pendingSignal = 0;
+
+[[noreturn]] void stopOnSignal(int sig)
+{
+    // async-signal-safe: write(2) and _exit only
+    const char* name = sig == SIGTERM ? "SIGTERM" : (sig == SIGINT ? "SIGINT" : "SIGHUP");
+    const char* a = "\n--> FOAM FATAL ERROR:\nStopped by ";
+    const char* b = ": the written times are complete (a write under way leaves only a hidden "
+                    ".<time>.tmp directory, which the next run removes); restart with the same command\n\n"
+                    "FOAM exiting\n\n";
+    ssize_t rc = ::write(2, a, std::strlen(a));
+    rc = ::write(2, name, std::strlen(name));
+    rc = ::write(2, b, std::strlen(b));
+    (void)rc;
+    ::_exit(128 + sig);
+}
+
+void onSignal(int sig)
+{
+    if (commitDepth > 0) { pendingSignal = sig; return; }
+    stopOnSignal(sig);
+}
+}
+
+Pstream::noInterrupt::noInterrupt() { ++commitDepth; }
+
+Pstream::noInterrupt::~noInterrupt()
+{
+    if (--commitDepth == 0 && pendingSignal) stopOnSignal(pendingSignal);
+}
+
+void Pstream::start(int& argc, char**& argv)
+{
+    struct sigaction sa;
+    std::memset(&sa, 0, sizeof(sa));
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    for (int sig : {SIGTERM, SIGINT, SIGHUP}) sigaction(sig, &sa, nullptr);
+    for (int i = 1; i < argc; ++i)
+        if (std::string(argv[i]) == "-parallel")
+        {
+            // a rank ends with its launcher (a killed mpirun would leave it running
+            // and writing); the launcher may be gone already
+            const pid_t launcher = ::getppid();
+            ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+            if (::getppid() != launcher || launcher == 1) onSignal(SIGTERM);
+            init(argc, argv);
+            break;
+        }
+}
+
+int Pstream::fatalExit()
+{
+    const FatalError e = toFatalError(std::current_exception());
+    std::cout.flush();
+    if (parRun_)
+    {
+        // an error every rank meets (a dictionary, a reduced check) is printed
+        // once, by the master, which then ends the job; a rank that meets one
+        // alone prints it with its number
+        if (!master())
+        {
+            std::this_thread::sleep_for(std::chrono::seconds(2));
+            std::cerr << "[processor " << rank_ << "]\n";
+        }
+        e.report(std::cerr);
+        std::cerr.flush();
+        abort(1);
+    }
+    e.report(std::cerr);
+    return 1;
+}
+
+std::string Pstream::firstError(const std::string& mine)
+{
+    if (!parRun_) return mine;
+    std::vector<long long> counts;
+    const std::vector<char> all = allGatherBytes(std::vector<char>(mine.begin(), mine.end()), &counts);
+    std::size_t at = 0;
+    for (int r = 0; r < size_; ++r)
+    {
+        if (counts[r] > 0)
+        {
+            const std::string text(all.begin() + at, all.begin() + at + counts[r]);
+            return r == 0 ? text : "[processor " + std::to_string(r) + "] " + text;
+        }
+        at += std::size_t(counts[r]);
+    }
+    return {};
 }
 
 void Pstream::init(int& argc, char**& argv)

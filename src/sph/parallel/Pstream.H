@@ -31,6 +31,29 @@ class Pstream
 public:
     //- Start MPI (sphFoam -parallel); without it the run is serial
     static void init(int& argc, char**& argv);
+    //- An application's start: MPI when argv holds -parallel (init); in either case
+    //  SIGTERM, SIGINT and SIGHUP end the process at once, or at the end of a
+    //  commit (noInterrupt), and a rank dies with the process that launched it
+    //  (a killed mpirun leaves no rank running)
+    static void start(int& argc, char**& argv);
+    //- The handler of a main's function-try-block in an application that may run
+    //  in parallel: reports the current exception once (the master; a rank that
+    //  meets an error alone, with its number) and ends every rank; exit code 1
+    static int fatalExit();
+    //- The first error message of any rank (rank order; empty: none failed), on
+    //  every rank: a collective check of a step that may fail on some ranks only
+    static std::string firstError(const std::string& mine);
+
+    //- While one lives, a termination signal waits until it ends (a commit of
+    //  renames that must not stop halfway)
+    class noInterrupt
+    {
+    public:
+        noInterrupt();
+        ~noInterrupt();
+        noInterrupt(const noInterrupt&) = delete;
+        noInterrupt& operator=(const noInterrupt&) = delete;
+    };
     static void finalize();
     [[noreturn]] static void abort(int code);
 

@@ -103,6 +103,17 @@ scalar runTime::adjustDeltaT(scalar dt) const
     return n <= 1 ? remaining : (adjust_ ? remaining/n : dt);
 }
 
+std::string runTime::limitedBy(scalar dt, scalar dtStable, const std::string& limiter) const
+{
+    const std::string stable = timeName(dtStable, 3);
+    if (!adjust_) return "fixed deltaT of system/controlDict (stable: " + stable + ", " + limiter + ")";
+    if (index_ == 0 && dt >= deltaT0_ && deltaT0_ < dtStable)
+        return "deltaT of system/controlDict on the first step (stable: " + stable + ", " + limiter + ")";
+    if (!(dt < dtStable)) return limiter;
+    const bool toWrite = writeControl_ == writeControlType::adjustableRunTime && nextWriteTime() < endTime_;
+    return limiter + ", shortened from " + stable + " to hit the " + (toWrite ? "write" : "end") + " time";
+}
+
 void runTime::advance(scalar dt)
 {
     const scalar target = writeControl_ == writeControlType::adjustableRunTime ? nextWriteTime() : endTime_;
@@ -145,15 +156,15 @@ std::string runTime::writeTimeName(scalar t)
     return name;
 }
 
-void runTime::purge(const std::vector<std::pair<scalar, std::string>>& times) const
+std::vector<std::string> runTime::purgeable(const std::vector<std::pair<scalar, std::string>>& times) const
 {
-    if (purge_ <= 0) return;
     std::vector<std::string> candidates;
+    if (purge_ <= 0) return candidates;
     for (const auto& [t, name] : times)
         if (t > startOfRun_) candidates.push_back(name);
-    if (label(candidates.size()) <= purge_) return;
-    std::error_code ec;
-    for (std::size_t i = 0; i + purge_ < candidates.size(); ++i) fs::remove_all(case_ / candidates[i], ec);
+    if (label(candidates.size()) <= purge_) return {};
+    candidates.resize(candidates.size() - std::size_t(purge_));
+    return candidates;
 }
 
 } // namespace sph

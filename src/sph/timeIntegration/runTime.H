@@ -68,6 +68,12 @@ public:
     //  (adjustableRunTime); returns the step to take
     scalar adjustDeltaT(scalar dtStable) const;
 
+    //- What limits the step dt = adjustDeltaT(dtStable) (called before advance):
+    //  the stability criterion, and apart from it the shortening to land on the
+    //  write or end time, e.g. "acoustic (C1), shortened from 2.1e-05 to hit the
+    //  write time"; a fixed deltaT says so
+    std::string limitedBy(scalar dt, scalar dtStable, const std::string& limiter) const;
+
     //- Advance by dt (snapping onto the write/end time when the step was aligned)
     void advance(scalar dt);
 
@@ -83,8 +89,9 @@ public:
     //  the previous write's name
     std::string writeTimeName(scalar t);
 
-    //- Remove the oldest written times beyond purgeWrite (never the start time)
-    void purge(const std::vector<std::pair<scalar, std::string>>& times) const;
+    //- The oldest written times beyond purgeWrite (never the start time): those to
+    //  remove (removeTimes, which rewrites the indices first)
+    std::vector<std::string> purgeable(const std::vector<std::pair<scalar, std::string>>& times) const;
 
 private:
     std::filesystem::path case_;
