@@ -126,7 +126,9 @@ void fatalIOError(const std::string& message,
 
 std::string fileErrorMessage(const std::string& action, const std::filesystem::path& path, int err)
 {
-    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : path;
+    // the directory to look at: not a hidden temporary one being written
+    std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : path;
+    if (dir.filename().string().rfind('.', 0) == 0 && dir.has_parent_path()) dir = dir.parent_path();
     std::string fix;
     switch (err)
     {

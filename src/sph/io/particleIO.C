@@ -148,8 +148,9 @@ struct h5out
             int err = errno;
             std::string detail;
             h5cause(err, detail);
-            st.fail(writeError(file, err, std::string("HDF5 failed to ") + what + " " + name
-                               + (detail.empty() ? "" : ": " + detail)));
+            // the system's cause when known; else HDF5's own description
+            st.fail(writeError(file, err, std::string("HDF5 failed to ") + what + (*name ? " " : "") + name
+                               + (err || detail.empty() ? "" : ": " + detail)));
         }
         return rc;
     }
@@ -780,7 +781,7 @@ void writeParticleFiles(const fs::path& dir, particleFields& P, const particleFi
     writeStatus st;
     writeFiles(dir, P, meta, vtp, collective, st);
     const std::string error = agreed(st, collective);
-    if (!error.empty()) fatalError(error, "writeParticleFiles");
+    if (!error.empty()) Pstream::fatalErrorEveryRank(error, "writeParticleFiles");
 }
 
 void readParticleFile(const fs::path& file, particleFields& P, particleFileMeta& meta, std::size_t part,
@@ -867,8 +868,8 @@ void writeTimeDirectory(const fs::path& caseDir, const std::string& timeName, pa
             fs::remove_all(tmp, ec);
             for (const auto& t : indexTmp) if (!t.empty()) fs::remove(t, ec);
         }
-        fatalError(error + "\nTime " + timeName + " was not written: " + caseDir.string()
-                   + " holds the times written before, unchanged", "writeTimeDirectory");
+        Pstream::fatalErrorEveryRank(error + "\nTime " + timeName + " was not written: " + caseDir.string()
+                                     + " holds the times written before, unchanged", "writeTimeDirectory");
     };
     auto check = [&]() { const std::string e = agreed(st, collective); if (!e.empty()) abandon(e); };
 
@@ -936,7 +937,7 @@ void writeTimeDirectory(const fs::path& caseDir, const std::string& timeName, pa
     const std::string error = agreed(st, collective);
     if (!error.empty())
     {
-        if (fs::exists(target) && !fs::exists(tmp)) fatalError(error, "writeTimeDirectory");
+        if (fs::exists(target) && !fs::exists(tmp)) Pstream::fatalErrorEveryRank(error, "writeTimeDirectory");
         abandon(error);
     }
 }

@@ -16,6 +16,7 @@ namespace sph
 {
 
 bool Pstream::parRun_ = false;
+bool Pstream::everyRank_ = false;
 int Pstream::rank_ = 0;
 int Pstream::size_ = 1;
 long long Pstream::bytesSent_ = 0;
@@ -110,6 +111,13 @@ int Pstream::fatalExit()
 {
     const FatalError e = toFatalError(std::current_exception());
     std::cout.flush();
+    if (parRun_ && everyRank_)
+    {
+        if (master()) e.report(std::cerr);
+        std::cerr.flush();
+        finalize();
+        return 1;
+    }
     if (parRun_)
     {
         // an error every rank meets (a dictionary, a reduced check) is printed
@@ -126,6 +134,12 @@ int Pstream::fatalExit()
     }
     e.report(std::cerr);
     return 1;
+}
+
+void Pstream::fatalErrorEveryRank(const std::string& message, const std::string& function)
+{
+    everyRank_ = true;
+    fatalError(message, function);
 }
 
 std::string Pstream::firstError(const std::string& mine)

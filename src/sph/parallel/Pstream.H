@@ -43,6 +43,9 @@ public:
     //- The first error message of any rank (rank order; empty: none failed), on
     //  every rank: a collective check of a step that may fail on some ranks only
     static std::string firstError(const std::string& mine);
+    //- A fatal error that every rank raises together (after firstError): fatalExit
+    //  then prints it once and ends every rank normally (exit 1, no MPI_Abort)
+    [[noreturn]] static void fatalErrorEveryRank(const std::string& message, const std::string& function);
 
     //- While one lives, a termination signal waits until it ends (a commit of
     //  renames that must not stop halfway)
@@ -129,7 +132,7 @@ public:
     };
 
 private:
-    static bool parRun_;
+    static bool parRun_, everyRank_;
     static int rank_, size_;
     static long long bytesSent_, haloBytes_;
     static double commSeconds_, haloSeconds_, haloWorkSeconds_;
