@@ -876,6 +876,14 @@ void writeTimeDirectory(const fs::path& caseDir, const std::string& timeName, pa
     if (root)
         guarded(st, [&]
         {
+            // parallel HDF5 cannot fail halfway on some ranks: their close then waits
+            // in different collectives (a hang). So a collective write first checks
+            // that the time fits (~150 bytes a particle in each file, and headers)
+            const std::uintmax_t need = N*(vtp ? 300 : 150) + 65536, free = fs::space(caseDir).available;
+            if (collective && free < need)
+                st.fail(writeError(tmp, ENOSPC, msg() << "the time needs about " << need/1024 << " kB, "
+                                   << free/1024 << " kB are free"));
+            if (!st.ok()) return;
             std::error_code ec;
             fs::remove_all(tmp, ec);
             fs::create_directories(tmp);
