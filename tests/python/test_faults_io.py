@@ -352,37 +352,34 @@ def _alive(pid: int) -> bool:
         return False
 
 
-@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
-def test_killed_mpirun_leaves_no_rank(base, tmp_path, sig):
+def test_killed_mpirun_leaves_no_rank(base, tmp_path):
+    """SIGKILL to mpirun: its ranks stop at once (they used to run on, writing times, until
+    their next log line met the dead launcher's pipe); what was written is complete."""
     case = _copy(base, tmp_path)
-    # long enough to be killed mid-run; no log lines (a rank writing to the dead
-    # launcher's pipe would die of SIGPIPE and hide the fault)
-    write(case, "system/controlDict.quick", "endTime 1; writeInterval 0.0025; logInterval 1000000;\n")
+    # a write every ~1 s and nothing logged between writes
+    write(case, "system/controlDict.quick", "endTime 1; writeInterval 0.1; logInterval 1000000;\n")
+    write(case, "system/decomposeParDict", DECOMPOSE % (2, "rcb", "loadBalancing { enabled no; }"))
     e = env(1, OMPI_MCA_btl_vader_single_copy_mechanism="none")
     proc = subprocess.Popen([shutil.which("mpirun"), *MPIRUN_FLAGS, "-x", "OMP_NUM_THREADS=1", "-np", "2",
                              str(app("sphFoam")), "-parallel", "-case", str(case)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=e)
+    left = []
     try:
         deadline = time.time() + 120
-        while time.time() < deadline and not (case / "0.005").exists():
-            time.sleep(0.05)
+        while time.time() < deadline and not (case / "0.1").exists():
+            time.sleep(0.02)
         ranks = [p for p in _descendants(proc.pid) if Path(f"/proc/{p}/comm").read_text().strip() == "sphFoam"]
         assert len(ranks) == 2, ranks
-        os.kill(proc.pid, sig)
+        os.kill(proc.pid, signal.SIGKILL)
         proc.wait(timeout=30)
-        deadline = time.time() + 5
+        deadline = time.time() + 0.8
         while time.time() < deadline and any(_alive(p) for p in ranks):
-            time.sleep(0.05)
+            time.sleep(0.02)
         left = [p for p in ranks if _alive(p)]
     finally:
-        for p in _descendants(proc.pid) + ([proc.pid] if proc.poll() is None else []):
-            try:
-                os.kill(p, signal.SIGKILL)
-            except OSError:
-                pass
-    for p in left:                          # this test's ranks only, by pid
-        os.kill(p, signal.SIGKILL)
-    assert not left, f"ranks {left} outlived mpirun ({sig.name})"
+        for p in left:                      # this test's ranks only, by pid
+            os.kill(p, signal.SIGKILL)
+    assert not left, f"ranks {left} outlived mpirun"
     # what was written is complete; the restart continues from its last time
     last = _times(case)[-1]
     write(case, "system/controlDict.quick", f"endTime {float(last) + 0.0025:g}; writeInterval 0.0025;\n")

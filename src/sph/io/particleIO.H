@@ -92,8 +92,12 @@ void writeParticleFiles(const std::filesystem::path& dir, particleFields& P,
 void readParticleFile(const std::filesystem::path& file, particleFields& P, particleFileMeta& meta,
                       std::size_t part = 0, std::size_t nParts = 1);
 
-//- Atomically write the time directory <case>/<timeName>/ (collective: by all
-//  ranks together, the master creating and renaming the hidden directory)
+//- Atomically write the time directory <case>/<timeName>/ and the indices listing
+//  it (collective: by all ranks together, the master creating and renaming the
+//  hidden directory; a collective write first checks the free space, since
+//  parallel HDF5 cannot fail on some ranks only). A failure of any step on any
+//  rank: the hidden files removed, nothing renamed, FOAM FATAL on every rank
+//  naming the file and the cause
 void writeTimeDirectory(const std::filesystem::path& caseDir, const std::string& timeName,
                         particleFields& P, const particleFileMeta& meta, bool vtkhdf, bool vtp,
                         bool collective = false);
