@@ -101,7 +101,7 @@ void Pstream::start(int& argc, char**& argv)
             // and writing); the launcher may be gone already
             const pid_t launcher = ::getppid();
             ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-            if (::getppid() != launcher || launcher == 1) onSignal(SIGTERM);
+            if (::getppid() != launcher) onSignal(SIGTERM);
             init(argc, argv);
             break;
         }
