@@ -323,8 +323,10 @@ def test_fill_progress_and_few_particles(base, tmp_path):
     res = expect_ok(run_app("sphSetParticles", case, SPH4FOAM_PROGRESS_SECONDS="0.000001"))
     assert "filling: " in res.out and "% of the lattice" in res.out
     case = fill_case(base, tmp_path / "few", "0.03")
-    res = expect_ok(run_app("sphSetParticles", case))
+    res = run_app("sphSetParticles", case)
     assert "fluids.column has only 8 particles" in res.out
+    # at that dx the tank's shell holds no lattice point: a leaking tank is refused
+    expect_fatal(res, "wall tank received no particles", "walls.tank")
 
 
 @pytest.mark.parametrize("fault", ["rho-nan", "kind-unknown"])

@@ -73,8 +73,9 @@ BLOW_UPS = {
                                            ["surfaceLevel", "sphSetParticlesDict", "pressure hydrostatic"]),
     "hydrostatic without gravity": (lambda c: _replace(c, "constant/g", "(0 -9.81 0)", "(0 0 0)"),
                                     ["pressure hydrostatic needs gravity", "constant/g", "sphSetParticlesDict"]),
-    "wall outside the domain": (lambda c: _replace(c, "system/sphSetParticlesDict", "min (0 0 0); max (0.1 0.25 0); }",
-                                                   "min (10 10 0); max (11 11 0); }"),
+    "wall outside the domain": (lambda c: _replace(c, "system/sphSetParticlesDict",
+                                                   "side        outside;\n        geometry    { type box; min (0 0 0); max (0.1 0.25 0); }",
+                                                   "side        inside;\n        geometry    { type box; min (10 10 0); max (11 11 0); }"),
                                 ["wall tank received no particles", "walls.tank"]),
 }
 

@@ -101,11 +101,9 @@ std::pair<double, double> duplicateIds(const particleFields& P)
     return {n, first};
 }
 
-} // namespace
-
-void checkStartState(const fs::path& caseDir, const fs::path& file, const std::string& timeName,
-                     const particleFields& P, const particleFileMeta& meta, const sphModel& model,
-                     const runTime& rt)
+void checkAll(const fs::path& caseDir, const fs::path& file, const std::string& timeName,
+              const particleFields& P, const particleFileMeta& meta, const sphModel& model,
+              const runTime& rt)
 {
     const std::string f = file.string();
     const std::string redo = "run sphSetParticles again (a new start), or restart from another written time";
@@ -214,6 +212,17 @@ void checkStartState(const fs::path& caseDir, const fs::path& file, const std::s
                    << " is not above the largest particle id " << maxId << ": new particles (open boundaries) "
                    "would reuse ids. The file is damaged or was edited: set nextId to " << maxId + 1
                    << " or more, or " << redo, "checkStartState");
+}
+
+} // namespace
+
+void checkStartState(const fs::path& caseDir, const fs::path& file, const std::string& timeName,
+                     const particleFields& P, const particleFileMeta& meta, const sphModel& model,
+                     const runTime& rt)
+{
+    // every test is on attributes alike on all ranks or on reduced counts: an error
+    // is met by every rank together, and reported once
+    Pstream::everyRank([&] { checkAll(caseDir, file, timeName, P, meta, model, rt); });
 }
 
 } // namespace sph

@@ -46,6 +46,15 @@ public:
     //- A fatal error that every rank raises together (after firstError): fatalExit
     //  then prints it once and ends every rank normally (exit 1, no MPI_Abort)
     [[noreturn]] static void fatalErrorEveryRank(const std::string& message, const std::string& function);
+    //- Call a check whose every error is one that all ranks meet together (its
+    //  tests are on data alike on every rank, or reduced): an error it raises is
+    //  reported as fatalErrorEveryRank's
+    template<class F>
+    static void everyRank(F&& check)
+    {
+        try { check(); }
+        catch (...) { everyRank_ = true; throw; }
+    }
 
     //- While one lives, a termination signal waits until it ends (a commit of
     //  renames that must not stop halfway)

@@ -423,17 +423,6 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
                        "normal and extents in system/sphSetParticlesDict", "sphSetParticles");
     }
     os << "    total " << std::setw(22) << P.size() << " particles\n";
-    // a declared wall that got no particle leaves its fluid unbounded (a leak)
-    for (std::size_t w = 0; w < walls.size(); ++w)
-        if (countWall[int(w)] == 0)
-        {
-            const dictionary& wd = setup.subDict("walls");
-            fatalIOError("wall " + walls[w].patch->name + " received no particles: no lattice point (dx "
-                         + std::to_string(dx) + ") lies in its shell of " + std::to_string(walls[w].thickness)
-                         + " inside the domain. Give a dx smaller than the geometry, check that the wall lies "
-                         "inside the domain box, or remove the wall", wd.location(walls[w].patch->name),
-                         wd.scopedKey(walls[w].patch->name));
-        }
     // a declared fluid region that got no particle is a case error (dx larger
     // than its geometry, the geometry outside the domain or inside a wall)
     const dictionary& fd = setup.subDict("fluids");
@@ -450,6 +439,17 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
             warning(os, msg() << "fluid region " << fd.scopedKey(fluids[reg].name) << " has only " << n
                     << " particles (dx " << dx << "): it is not resolved; give a smaller dx");
     }
+    // a declared wall that got no particle leaves its fluid unbounded (a leak)
+    for (std::size_t w = 0; w < walls.size(); ++w)
+        if (countWall[int(w)] == 0)
+        {
+            const dictionary& wd = setup.subDict("walls");
+            fatalIOError("wall " + walls[w].patch->name + " received no particles: no lattice point (dx "
+                         + std::to_string(dx) + ") lies in its shell of " + std::to_string(walls[w].thickness)
+                         + " inside the domain. Give a dx smaller than the geometry, check that the wall lies "
+                         "inside the domain box, or remove the wall", wd.location(walls[w].patch->name),
+                         wd.scopedKey(walls[w].patch->name));
+        }
     for (std::size_t ph = 0; ph < model.phases.size(); ++ph)
         if (countPhase[int(ph)] == 0)
             warning(os, "phase " + model.phases[ph].name + " received no particles");
