@@ -32,6 +32,7 @@ import numpy as np
 from .common import cli
 from .damBreak import compare_series, read_experiment, summary
 from .front import A_DEFAULT, dimensionless_time, sph_front_series
+from .particles import read_particles, time_series
 
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_EXPERIMENT = ROOT / "tutorials/resources/validation/dam_break_martin_moyce1952_front.csv"
@@ -54,6 +55,7 @@ class Outcome:
     err_max: float = float("nan")
     err_mean: float = float("nan")
     final_front: float = float("nan")
+    moved: float = float("nan")     # max particle distance from the first variant's end state, in dx
     message: str = ""
 
 
@@ -69,6 +71,15 @@ def perturb_start(path: Path, eps: float, seed: int = 1) -> None:
         shift[:, dim:] = 0
         pts[fluid] += shift[fluid]
         f["VTKHDF/Points"][...] = pts
+
+
+def _end_positions(case: Path):
+    """The last written time's points sorted by id, and dx (None when nothing was written)."""
+    series = time_series(case)
+    if not series:
+        return None, None
+    d = read_particles(series[-1][1])
+    return d["points"][np.argsort(d["id"])], d["dx"]
 
 
 def _log_max_u(text: str) -> dict:
@@ -178,14 +189,22 @@ def main(argv=None) -> int:
         variants += [Variant(f"{b}-t{args.threads[0]}-perturbed", builds[b], args.threads[0], args.perturb)
                      for b in builds]
     outcomes = []
+    # the end states differ particle by particle (that is what the variants are for);
+    # the column 'moved' shows by how much, against the first variant
     print(f"{'variant':<28} {'finished':>8} {'steps':>7} {'max|U| per phase':<32} {'front err max/mean':>20} "
-          f"{'final Z/a':>9}")
+          f"{'final Z/a':>9} {'moved/dx':>9}")
+    reference = None
     for v in variants:
         o = run_variant(template, start, work, v, args.phase, experiment, args.shift, args.Tmax, args.endTime)
+        pts, dx = _end_positions(work / v.name)
+        if reference is None:
+            reference = pts
+        if pts is not None and reference is not None and pts.shape == reference.shape and dx:
+            o.moved = float(np.abs(pts - reference).max() / dx)
         outcomes.append(o)
         mu = " ".join(f"{k} {u:.3g}" for k, u in o.max_u.items())
         print(f"{v.name:<28} {'yes' if o.finished else 'NO':>8} {o.steps:>7} {mu:<32} "
-              f"{100*o.err_max:>9.2f}/{100*o.err_mean:<6.2f} % {o.final_front:>9.3f}"
+              f"{100*o.err_max:>9.2f}/{100*o.err_mean:<6.2f} % {o.final_front:>9.3f} {o.moved:>9.2g}"
               + (f"   {o.message}" if o.message else ""), flush=True)
     errs = np.array([o.err_max for o in outcomes])
     spread = float(np.nanmax(errs) - np.nanmin(errs)) if np.isfinite(errs).any() else float("nan")
