@@ -77,10 +77,13 @@ BLOW_UPS = {
                                                    "side        outside;\n        geometry    { type box; min (0 0 0); max (0.1 0.25 0); }",
                                                    "side        inside;\n        geometry    { type box; min (10 10 0); max (11 11 0); }"),
                                 ["wall tank received no particles", "walls.tank"]),
+    "kernel support overflows": (lambda c: write(c, "system/sphSchemes.test", "hByDx 1e307;\n"),
+                                 ["kernel support of inf", "sphSchemes", "hByDx"]),
 }
 
 # faults that sphSetParticles (which reads the same model) already stops on
-SET_UP_FAULTS = ("speed of sound", "leavingDomain", "surfaceLevel", "hydrostatic without", "wall outside")
+SET_UP_FAULTS = ("speed of sound", "leavingDomain", "surfaceLevel", "hydrostatic without", "wall outside",
+                 "kernel support")
 
 
 @pytest.mark.parametrize("name", sorted(BLOW_UPS))

@@ -271,6 +271,13 @@ sphModel sphModel::read(const fs::path& caseDir)
 
     model.h = model.hByDx*model.dx;
     model.R = kernelSupport(model.kernel)*model.h;
+    if (!std::isfinite(model.R) || !(model.R > 0))
+        fatalIOError(msg() << "The smoothing length h = hByDx dx = " << model.hByDx << " x " << model.dx
+                     << " gives a kernel support of " << model.R << ", which a run cannot compute with: give "
+                     "dx in system/sphSetParticlesDict and hByDx in system/sphSchemes of the case's scale "
+                     "(hByDx about 1 to 2)",
+                     schemes.found("hByDx") ? schemes.location("hByDx") : setup.location("dx"),
+                     schemes.found("hByDx") ? schemes.scopedKey("hByDx") : setup.scopedKey("dx"));
     model.clearyK = 2.0*(model.dim + 2);
     if (model.clearyCoefficient == "lattice")
         model.clearyK = -2/latticeShearMoment(model.kernel, model.dim, model.hByDx, 0.1);
