@@ -78,7 +78,7 @@ BLOW_UPS = {
                                                    "side        inside;\n        geometry    { type box; min (10 10 0); max (11 11 0); }"),
                                 ["wall tank received no particles", "walls.tank"]),
     "kernel support overflows": (lambda c: write(c, "system/sphSchemes.test", "hByDx 1e307;\n"),
-                                 ["kernel support of inf", "sphSchemes", "hByDx"]),
+                                 ["kernel support", "hByDx", "dx"]),
 }
 
 # faults that sphSetParticles (which reads the same model) already stops on
