@@ -12,7 +12,9 @@ add_library(sphModels SHARED
     neighbours/cellListHalo.C
     solver/sphModel.C
     solver/sphSolver.C
-    io/particleIO.C
+    io/vtkhdfIO.C
+    io/vtpIO.C
+    io/timeDirectory.C
     io/restartChecks.C
     timeIntegration/runTime.C
     setup/latticeFill.C
