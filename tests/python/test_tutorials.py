@@ -11,6 +11,9 @@ import pytest
 from sphcase import BUILD, ROOT, TUTORIALS
 
 TUTORIAL_DIRS = sorted(p.parent.name for p in TUTORIALS.glob("*/Allrun"))
+# each Allrun as the top-level ./Allrun runs it (the default, for damBreak), and the
+# opt-in variants that only a tutorial's own option runs
+RUNS = [(name, ()) for name in TUTORIAL_DIRS] + [("damBreak", ("--twoPhase",))]
 
 
 def _is_number(name):
@@ -27,13 +30,13 @@ def _run_outputs(folder, names):
             or (_is_number(n) and n != "0" and (Path(folder) / n).is_dir())]
 
 
-@pytest.mark.parametrize("name", TUTORIAL_DIRS)
-def test_tutorial_quick(name, tmp_path):
+@pytest.mark.parametrize("name,args", RUNS, ids=[n + "".join(a) for n, a in RUNS])
+def test_tutorial_quick(name, args, tmp_path):
     dst = tmp_path / name
     shutil.copytree(TUTORIALS / name, dst, ignore=_run_outputs)
     env = dict(os.environ, SPH4FOAM_QUICK="1", SPH4FOAM_DIR=str(ROOT), SPH4FOAM_BUILD=str(BUILD),
                OMP_NUM_THREADS="2")
-    proc = subprocess.run(["bash", str(dst / "Allrun")], cwd=dst, env=env, capture_output=True, text=True,
+    proc = subprocess.run(["bash", str(dst / "Allrun"), *args], cwd=dst, env=env, capture_output=True, text=True,
                           timeout=1200)
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out[-4000:]
