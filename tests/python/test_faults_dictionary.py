@@ -168,12 +168,13 @@ def test_number_out_of_range_names_its_entry(case, rel, old, new, entry, cause):
 
 def test_derived_wall_thickness_names_what_it_comes_from(case):
     """The default 'layers' comes from dx and hByDx: when R/dx is no usable number (h = hByDx*dx
-    overflows), the message names dx, not a walls.tank.layers the case does not have."""
+    overflows), the message names hByDx and dx, not a walls.tank.layers the case does not have
+    (the model stops on the infinite support before the fill derives a layer count)."""
     for rel, old, new in [(SETUP, "dx              0.005;", "dx              1e300;"),
                           ("system/sphSchemes", "hByDx           1;", "hByDx           1e300;")]:
         path = case / rel
         path.write_text(path.read_text().replace(old, new, 1))
-    res = check_fatal("sphSetParticles", case, "sphSetParticlesDict.dx", "line 16", "hByDx")
+    res = check_fatal("sphSetParticles", case, "sphSchemes.hByDx", "kernel support of inf", "dx in system/")
     assert "layers" not in res.out, res.tail()
 
 
