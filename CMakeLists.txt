@@ -25,6 +25,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
 find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(ZLIB REQUIRED)
 
 add_subdirectory(src/core)
 add_subdirectory(src/sph)

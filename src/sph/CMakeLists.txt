@@ -40,3 +40,11 @@ target_include_directories(sphModels PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/parallel
 )
 target_link_libraries(sphModels PUBLIC sphCore OpenMP::OpenMP_CXX PkgConfig::HDF5 MPI::MPI_CXX)
+
+# sphFoamMesh: OpenFOAM polyMesh reading (ASCII/binary, gzip) and point location
+add_library(sphFoamMesh SHARED
+    foam/polyMesh.C
+    foam/cellLocator.C
+)
+target_include_directories(sphFoamMesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/foam)
+target_link_libraries(sphFoamMesh PUBLIC sphCore OpenMP::OpenMP_CXX PRIVATE ZLIB::ZLIB)

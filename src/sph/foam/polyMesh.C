@@ -1,0 +1,805 @@
+/*---------------------------------------------------------------------------*\
+  sph4foam: reading an OpenFOAM polyMesh (see polyMesh.H)
+\*---------------------------------------------------------------------------*/
+#include "polyMesh.H"
+
+#include "error.H"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace sph
+{
+namespace foam
+{
+
+namespace
+{
+
+const char* const fn = "sph::foam::polyMesh";
+
+//- 1-based line of text position 'pos' (error messages only)
+int lineAt(const std::string& text, std::size_t pos)
+{
+    pos = std::min(pos, text.size());
+    return 1 + int(std::count(text.begin(), text.begin() + std::ptrdiff_t(pos), '\n'));
+}
+
+[[noreturn]] void fileFatal(const foamFile& f, std::size_t pos, const std::string& what,
+                            const std::string& message)
+{
+    fatalIOError(message, SourceLocation{f.path.string(), lineAt(f.text, pos)}, what, {}, fn);
+}
+
+//- The whole of a plain or gzip file (zlib reads both)
+std::string readWhole(const fs::path& file)
+{
+    gzFile gz = gzopen(file.c_str(), "rb");
+    if (!gz)
+    {
+        fatalError(fileErrorMessage("read", file, errno), fn);
+    }
+    gzbuffer(gz, 1 << 20);
+    std::string text;
+    std::vector<char> buf(1 << 20);
+    for (;;)
+    {
+        const int n = gzread(gz, buf.data(), unsigned(buf.size()));
+        if (n < 0)
+        {
+            int code = 0;
+            const std::string why = gzerror(gz, &code);
+            gzclose(gz);
+            fatalError(msg() << "Cannot read " << file.string() << ": " << why
+                       << ". The file is damaged: write the mesh again.", fn);
+        }
+        if (n == 0) break;
+        text.append(buf.data(), std::size_t(n));
+    }
+    // a gzip file cut short reads as a shorter text; zlib reports it at close
+    int code = 0;
+    const std::string why = gzerror(gz, &code);
+    const int rc = gzclose(gz);
+    if (rc == Z_BUF_ERROR || (code != Z_OK && code != Z_STREAM_END))
+    {
+        fatalError(msg() << "Cannot read " << file.string() << ": the compressed file is cut short"
+                   << (why.empty() ? "" : " (" + why + ")") << ". Write the mesh again.", fn);
+    }
+    return text;
+}
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+
+//- Skip white space and C/C++ comments (ASCII parts of a file)
+void skipSpace(const std::string& t, std::size_t& p)
+{
+    const std::size_t n = t.size();
+    while (p < n)
+    {
+        if (isSpace(t[p])) { ++p; continue; }
+        if (t[p] == '/' && p + 1 < n && t[p + 1] == '/')
+        {
+            while (p < n && t[p] != '\n') ++p;
+            continue;
+        }
+        if (t[p] == '/' && p + 1 < n && t[p + 1] == '*')
+        {
+            const std::size_t e = t.find("*/", p + 2);
+            p = (e == std::string::npos) ? n : e + 2;
+            continue;
+        }
+        break;
+    }
+}
+
+std::string near(const std::string& t, std::size_t p)
+{
+    if (p >= t.size()) return "end of file";
+    std::string s;
+    for (std::size_t i = p; i < t.size() && s.size() < 12 && !isSpace(t[i]); ++i)
+    {
+        const unsigned char c = static_cast<unsigned char>(t[i]);
+        s += (c >= 32 && c < 127) ? char(c) : '?';
+    }
+    return "'" + s + "'";
+}
+
+void expectChar(const foamFile& f, std::size_t& p, char c, const std::string& what)
+{
+    skipSpace(f.text, p);
+    if (p >= f.text.size() || f.text[p] != c)
+    {
+        fileFatal(f, p, what, msg() << "Expected '" << c << "' in " << what << ", found "
+                  << near(f.text, p) << (p >= f.text.size() ? " (the file is cut short)" : "")
+                  << ". Write the mesh again.");
+    }
+    ++p;
+}
+
+label parseLabel(const foamFile& f, std::size_t& p, const std::string& what)
+{
+    skipSpace(f.text, p);
+    label v = 0;
+    const char* b = f.text.data() + p;
+    const char* e = f.text.data() + f.text.size();
+    const auto r = std::from_chars(b, e, v);
+    if (r.ec != std::errc() || (r.ptr < e && (*r.ptr == '.' || *r.ptr == 'e' || *r.ptr == 'E')))
+    {
+        fileFatal(f, p, what, msg() << "Expected an integer in " << what << ", found " << near(f.text, p)
+                  << (p >= f.text.size() ? " (the file is cut short)" : "") << ".");
+    }
+    p += std::size_t(r.ptr - b);
+    return v;
+}
+
+scalar parseScalar(const foamFile& f, std::size_t& p, const std::string& what)
+{
+    skipSpace(f.text, p);
+    scalar v = 0;
+    const char* b = f.text.data() + p;
+    const char* e = f.text.data() + f.text.size();
+    const auto r = std::from_chars(b, e, v);
+    if (r.ec != std::errc() || !std::isfinite(v))
+    {
+        fileFatal(f, p, what, msg() << "Expected a finite number in " << what << ", found "
+                  << near(f.text, p) << (p >= f.text.size() ? " (the file is cut short)" : "") << ".");
+    }
+    p += std::size_t(r.ptr - b);
+    return v;
+}
+
+//- The list size "N" and the opening delimiter: '(' , '{' (uniform) or, for an
+//  empty binary list as OpenFOAM v1912 writes it, nothing ('\0')
+char listStart(const foamFile& f, std::size_t& p, const std::string& what, label& n)
+{
+    skipSpace(f.text, p);
+    if (p >= f.text.size())
+    {
+        fileFatal(f, p, what, msg() << "The " << what << " list is missing (the file ends after its header).");
+    }
+    n = parseLabel(f, p, what);
+    if (n < 0)
+    {
+        fileFatal(f, p, what, msg() << "Negative size " << n << " of the " << what << " list.");
+    }
+    std::size_t q = p;
+    skipSpace(f.text, q);
+    if (q < f.text.size() && (f.text[q] == '(' || f.text[q] == '{'))
+    {
+        p = q + 1;
+        return f.text[q];
+    }
+    if (n == 0 && f.format == "binary") return '\0';
+    fileFatal(f, q, what, msg() << "Expected '(' after the size " << n << " of the " << what
+              << " list, found " << near(f.text, q) << ".");
+}
+
+//- n binary values of 'bytes' bytes each from p; the list's ')' after them
+template<class Out>
+void readBinary(const foamFile& f, std::size_t& p, const std::string& what, std::size_t count,
+                int bytes, bool integer, Out* out)
+{
+    const std::size_t need = count * std::size_t(bytes);
+    if (f.text.size() < p || f.text.size() - p < need + 1)
+    {
+        fileFatal(f, p, what, msg() << "The binary " << what << " list is cut short: it needs "
+                  << need << " bytes, the file has " << (f.text.size() > p ? f.text.size() - p : 0)
+                  << " left. Write the mesh again.");
+    }
+    const char* src = f.text.data() + p;
+    for (std::size_t i = 0; i < count; ++i, src += bytes)
+    {
+        if (integer)
+        {
+            if (bytes == 4) { std::int32_t v; std::memcpy(&v, src, 4); out[i] = Out(v); }
+            else            { std::int64_t v; std::memcpy(&v, src, 8); out[i] = Out(v); }
+        }
+        else
+        {
+            if (bytes == 8) { double v; std::memcpy(&v, src, 8); out[i] = Out(v); }
+            else            { float v; std::memcpy(&v, src, 4); out[i] = Out(v); }
+        }
+    }
+    p += need;
+    if (f.text[p] != ')')
+    {
+        fileFatal(f, p, what, msg() << "The binary " << what << " list does not end with ')' after its "
+                  << count << " values: the file is damaged or its arch \"label=" << 8 * f.labelBytes
+                  << ";scalar=" << 8 * f.scalarBytes << "\" is not the one it was written with.");
+    }
+    ++p;
+}
+
+//- Read a header keyword value or its OpenFOAM default
+word headerWord(const dictionary& h, const word& key, const word& deflt)
+{
+    const entry* e = h.findEntry(key);
+    if (!e || e->isDict() || e->tokens().empty()) return deflt;
+    return e->tokens().front().text;
+}
+
+} // namespace
+
+
+// * * * * * * * * * * * * * * * * foamFile  * * * * * * * * * * * * * * * //
+
+foamFile foamFile::read(const fs::path& file)
+{
+    foamFile f;
+    fs::path gz = file;
+    gz += ".gz";
+    std::error_code ec;
+    if (fs::is_regular_file(file, ec)) f.path = file;
+    else if (fs::is_regular_file(gz, ec)) f.path = gz;
+    else
+    {
+        fatalError(msg() << "Cannot find file " << file.string() << " (nor " << gz.filename().string()
+                   << "). The mesh is incomplete: run blockMesh (or the mesher) for this case, or "
+                      "name the case holding the mesh with meshCase.", fn);
+    }
+    f.text = readWhole(f.path);
+
+    // the header: "FoamFile { ... }" after the banner comments
+    std::size_t p = 0;
+    skipSpace(f.text, p);
+    if (f.text.compare(p, 8, "FoamFile") != 0)
+    {
+        fatalIOError(msg() << "No FoamFile header at the start of " << f.path.string()
+                     << ", found " << near(f.text, p) << ". This is not an OpenFOAM file.",
+                     SourceLocation{f.path.string(), lineAt(f.text, p)}, "FoamFile", {}, fn);
+    }
+    const std::size_t close = f.text.find('}', p);
+    if (close == std::string::npos)
+    {
+        fatalIOError(msg() << "The FoamFile header of " << f.path.string() << " has no closing '}'.",
+                     SourceLocation{f.path.string(), lineAt(f.text, p)}, "FoamFile", {}, fn);
+    }
+    const dictionary top = dictionary::parse(f.text.substr(0, close + 1), f.path.string());
+    f.header = top.subDict("FoamFile");
+    f.body = close + 1;
+
+    f.format = f.header.getWord("format", {"ascii", "binary"}, "ascii");
+    f.className = headerWord(f.header, "class", "");
+    const word arch = headerWord(f.header, "arch", "LSB;label=32;scalar=64");
+    if (arch.find("MSB") != word::npos)
+    {
+        fatalIOError(msg() << "Big-endian (MSB) binary files are not supported; write the mesh with "
+                              "writeFormat ascii, or on a little-endian machine.",
+                     f.header.location("arch"), f.header.scopedKey("arch"), {}, fn);
+    }
+    const auto width = [&](const char* key, int deflt) {
+        const std::size_t at = arch.find(key);
+        if (at == word::npos) return deflt;
+        const int bits = std::atoi(arch.c_str() + at + std::strlen(key));
+        if (bits != 32 && bits != 64)
+        {
+            fatalIOError(msg() << "Unsupported " << key << bits << " in arch \"" << arch
+                         << "\": 32 or 64 bits.", f.header.location("arch"),
+                         f.header.scopedKey("arch"), {}, fn);
+        }
+        return bits / 8;
+    };
+    f.labelBytes = width("label=", 4);
+    f.scalarBytes = width("scalar=", 8);
+    return f;
+}
+
+void foamFile::checkClass(const std::vector<word>& classes) const
+{
+    if (std::find(classes.begin(), classes.end(), className) == classes.end())
+    {
+        fatalIOError(msg() << "Wrong class '" << className << "' of " << path.string(),
+                     header.location("class"), header.scopedKey("class"), classes, fn);
+    }
+}
+
+
+// * * * * * * * * * * * * * * * * lists * * * * * * * * * * * * * * * * * //
+
+std::vector<label> readLabelList(const foamFile& f, std::size_t& pos, const std::string& what)
+{
+    label n = 0;
+    const char open = listStart(f, pos, what, n);
+    std::vector<label> v;
+    if (open == '{')
+    {
+        v.assign(std::size_t(n), parseLabel(f, pos, what));
+        expectChar(f, pos, '}', what);
+        return v;
+    }
+    if (open == '\0') return v;
+    v.resize(std::size_t(n));
+    if (f.format == "binary")
+    {
+        readBinary(f, pos, what, v.size(), f.labelBytes, true, v.data());
+        return v;
+    }
+    for (label& x : v) x = parseLabel(f, pos, what);
+    expectChar(f, pos, ')', what);
+    return v;
+}
+
+std::vector<scalar> readScalarList(const foamFile& f, std::size_t& pos, const std::string& what)
+{
+    label n = 0;
+    const char open = listStart(f, pos, what, n);
+    std::vector<scalar> v;
+    if (open == '{')
+    {
+        v.assign(std::size_t(n), parseScalar(f, pos, what));
+        expectChar(f, pos, '}', what);
+        return v;
+    }
+    if (open == '\0') return v;
+    v.resize(std::size_t(n));
+    if (f.format == "binary")
+    {
+        readBinary(f, pos, what, v.size(), f.scalarBytes, false, v.data());
+        return v;
+    }
+    for (scalar& x : v) x = parseScalar(f, pos, what);
+    expectChar(f, pos, ')', what);
+    return v;
+}
+
+std::vector<Vec3> readVectorList(const foamFile& f, std::size_t& pos, const std::string& what)
+{
+    label n = 0;
+    const char open = listStart(f, pos, what, n);
+    std::vector<Vec3> v;
+    const auto one = [&]() {
+        Vec3 x;
+        expectChar(f, pos, '(', what);
+        x.x = parseScalar(f, pos, what);
+        x.y = parseScalar(f, pos, what);
+        x.z = parseScalar(f, pos, what);
+        expectChar(f, pos, ')', what);
+        return x;
+    };
+    if (open == '{')
+    {
+        v.assign(std::size_t(n), one());
+        expectChar(f, pos, '}', what);
+        return v;
+    }
+    if (open == '\0') return v;
+    v.resize(std::size_t(n));
+    if (f.format == "binary")
+    {
+        readBinary(f, pos, what, 3 * v.size(), f.scalarBytes, false, &v[0].x);
+        return v;
+    }
+    for (Vec3& x : v) x = one();
+    expectChar(f, pos, ')', what);
+    return v;
+}
+
+namespace
+{
+
+//- The end of the data: only white space and comments may follow
+void expectEnd(const foamFile& f, std::size_t p, const std::string& what)
+{
+    skipSpace(f.text, p);
+    if (p < f.text.size())
+    {
+        fileFatal(f, p, what, msg() << "Unexpected " << near(f.text, p) << " after the " << what
+                  << " list.");
+    }
+}
+
+} // namespace
+
+
+// * * * * * * * * * * * * * * * * cases * * * * * * * * * * * * * * * * * //
+
+fs::path meshCaseDirectory(const dictionary& dict, const fs::path& caseDir)
+{
+    if (!dict.found("meshCase")) return caseDir;
+    const fs::path rel = dict.get<word>("meshCase");
+    const fs::path dir = rel.is_absolute() ? rel : caseDir / rel;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+    {
+        fatalIOError(msg() << "The meshCase directory " << dir.string()
+                     << " does not exist. Name the OpenFOAM case holding the mesh (relative to "
+                     << caseDir.string() << ").",
+                     dict.location("meshCase"), dict.scopedKey("meshCase"), {}, fn);
+    }
+    if (!fs::is_directory(dir / "constant" / "polyMesh", ec))
+    {
+        fatalIOError(msg() << "The meshCase " << dir.string()
+                     << " has no constant/polyMesh: run blockMesh (or the mesher) there, or name "
+                        "another case.",
+                     dict.location("meshCase"), dict.scopedKey("meshCase"), {}, fn);
+    }
+    return dir;
+}
+
+std::vector<std::string> timeDirectories(const fs::path& caseDir)
+{
+    std::vector<std::pair<scalar, std::string>> times;
+    std::error_code ec;
+    for (const auto& de : fs::directory_iterator(caseDir, ec))
+    {
+        if (!de.is_directory(ec)) continue;
+        const std::string name = de.path().filename().string();
+        scalar t = 0;
+        const auto r = std::from_chars(name.data(), name.data() + name.size(), t);
+        if (r.ec == std::errc() && r.ptr == name.data() + name.size() && std::isfinite(t))
+        {
+            times.emplace_back(t, name);
+        }
+    }
+    std::sort(times.begin(), times.end());
+    std::vector<std::string> names;
+    for (const auto& t : times) names.push_back(t.second);
+    return names;
+}
+
+std::vector<scalar> readVolScalarField(const fs::path& caseDir, const std::string& time,
+                                       const std::string& name, label nCells)
+{
+    const foamFile f = foamFile::read(caseDir / time / name);
+    f.checkClass({"volScalarField"});
+    // "internalField uniform v;" or "internalField nonuniform List<scalar> N(...);"
+    const std::size_t at = f.text.find("internalField", f.body);
+    if (at == std::string::npos)
+    {
+        fileFatal(f, f.body, "internalField", msg() << "No internalField entry in " << f.path.string() << ".");
+    }
+    std::size_t p = at + 13;
+    skipSpace(f.text, p);
+    std::vector<scalar> v;
+    if (f.text.compare(p, 7, "uniform") == 0)
+    {
+        p += 7;
+        v.assign(std::size_t(nCells), parseScalar(f, p, "internalField"));
+    }
+    else if (f.text.compare(p, 10, "nonuniform") == 0)
+    {
+        p += 10;
+        skipSpace(f.text, p);
+        if (f.text.compare(p, 12, "List<scalar>") == 0) p += 12;
+        v = readScalarList(f, p, "internalField");
+    }
+    else
+    {
+        fileFatal(f, p, "internalField", msg() << "Expected uniform or nonuniform, found " << near(f.text, p) << ".");
+    }
+    if (label(v.size()) != nCells)
+    {
+        fileFatal(f, at, "internalField", msg() << "The internalField has " << v.size()
+                  << " values, the mesh has " << nCells << " cells: the field belongs to another mesh.");
+    }
+    return v;
+}
+
+
+// * * * * * * * * * * * * * * * * polyMesh  * * * * * * * * * * * * * * * //
+
+polyMesh::polyMesh(const fs::path& caseDir, const std::string& time)
+{
+    std::error_code ec;
+    if (!fs::is_directory(caseDir, ec))
+    {
+        fatalError(msg() << "The case directory " << caseDir.string() << " does not exist.", fn);
+    }
+    meshDir_ = caseDir / "constant" / "polyMesh";
+    const auto where = [&](const char* name) {
+        if (!time.empty())
+        {
+            const fs::path t = caseDir / time / "polyMesh" / name;
+            fs::path gz = t;
+            gz += ".gz";
+            if (fs::is_regular_file(t, ec) || fs::is_regular_file(gz, ec)) return t;
+        }
+        return meshDir_ / name;
+    };
+
+    fs::path facesPath, ownerPath, neighbourPath;
+    {
+        const foamFile f = foamFile::read(where("points"));
+        f.checkClass({"vectorField"});
+        std::size_t p = f.body;
+        points_ = readVectorList(f, p, "points");
+        expectEnd(f, p, "points");
+    }
+    {
+        const foamFile f = foamFile::read(where("faces"));
+        facesPath = f.path;
+        f.checkClass({"faceList", "faceCompactList"});
+        std::size_t p = f.body;
+        if (f.className == "faceCompactList")
+        {
+            faceOffsets_ = readLabelList(f, p, "faces offsets");
+            faceLabels_ = readLabelList(f, p, "faces point labels");
+            if (faceOffsets_.empty()) faceOffsets_.push_back(0);
+            bool ok = faceOffsets_.front() == 0 && faceOffsets_.back() == label(faceLabels_.size());
+            for (std::size_t i = 1; ok && i < faceOffsets_.size(); ++i)
+            {
+                ok = faceOffsets_[i] > faceOffsets_[i - 1];
+            }
+            if (!ok)
+            {
+                fileFatal(f, f.body, "faces", msg() << "The face offsets of the faceCompactList are not "
+                          "increasing from 0 to the number of point labels (" << faceLabels_.size()
+                          << "). The file is damaged: write the mesh again.");
+            }
+        }
+        else if (f.format == "binary")
+        {
+            fileFatal(f, p, "faces", "A binary faceList is not supported (OpenFOAM writes binary faces "
+                      "as faceCompactList).");
+        }
+        else
+        {
+            label n = 0;
+            const char open = listStart(f, p, "faces", n);
+            if (open != '(')
+            {
+                fileFatal(f, p, "faces", "Expected '(' to start the list of faces.");
+            }
+            faceOffsets_.reserve(std::size_t(n) + 1);
+            faceLabels_.reserve(4 * std::size_t(n));
+            faceOffsets_.push_back(0);
+            for (label i = 0; i < n; ++i)
+            {
+                const label m = parseLabel(f, p, "faces");
+                if (m < 0)
+                {
+                    fileFatal(f, p, "faces", msg() << "Face " << i << " has a negative size " << m << ".");
+                }
+                expectChar(f, p, '(', "faces");
+                for (label j = 0; j < m; ++j) faceLabels_.push_back(parseLabel(f, p, "faces"));
+                expectChar(f, p, ')', "faces");
+                faceOffsets_.push_back(label(faceLabels_.size()));
+            }
+            expectChar(f, p, ')', "faces");
+        }
+        expectEnd(f, p, "faces");
+        const label np = nPoints();
+        for (std::size_t i = 0; i + 1 < faceOffsets_.size(); ++i)
+        {
+            if (faceOffsets_[i + 1] - faceOffsets_[i] < 3)
+            {
+                fileFatal(f, f.body, "faces", msg() << "Face " << i << " has "
+                          << faceOffsets_[i + 1] - faceOffsets_[i] << " points; a face needs at least 3.");
+            }
+        }
+        for (std::size_t k = 0; k < faceLabels_.size(); ++k)
+        {
+            if (faceLabels_[k] < 0 || faceLabels_[k] >= np)
+            {
+                const auto face = std::upper_bound(faceOffsets_.begin(), faceOffsets_.end(), label(k))
+                                - faceOffsets_.begin() - 1;
+                fileFatal(f, f.body, "faces", msg() << "Face " << face << " uses point " << faceLabels_[k]
+                          << ", but " << where("points").string() << " has " << np
+                          << " points (0.." << np - 1 << "). The mesh files do not belong together.");
+            }
+        }
+    }
+    {
+        const foamFile f = foamFile::read(where("owner"));
+        ownerPath = f.path;
+        f.checkClass({"labelList"});
+        std::size_t p = f.body;
+        owner_ = readLabelList(f, p, "owner");
+        expectEnd(f, p, "owner");
+        if (owner_.size() + 1 != faceOffsets_.size())
+        {
+            fileFatal(f, f.body, "owner", msg() << "The owner list has " << owner_.size() << " entries, but "
+                      << facesPath.string() << " has " << faceOffsets_.size() - 1
+                      << " faces: there is one owner cell per face. The mesh files do not belong together.");
+        }
+    }
+    {
+        const foamFile f = foamFile::read(where("neighbour"));
+        neighbourPath = f.path;
+        f.checkClass({"labelList"});
+        std::size_t p = f.body;
+        neighbour_ = readLabelList(f, p, "neighbour");
+        expectEnd(f, p, "neighbour");
+        if (neighbour_.size() > owner_.size())
+        {
+            fileFatal(f, f.body, "neighbour", msg() << "The neighbour list has " << neighbour_.size()
+                      << " entries, more than the " << owner_.size() << " of " << ownerPath.string()
+                      << ": there is one neighbour per internal face.");
+        }
+    }
+    check(facesPath, ownerPath, neighbourPath);
+
+    {
+        const foamFile f = foamFile::read(where("boundary"));
+        f.checkClass({"polyBoundaryMesh"});
+        // "N ( patch { ... } ... )": blank the count and the outer parentheses
+        // (keeping the lines) so that the patches read as a dictionary
+        std::string text = f.text;
+        std::size_t p = f.body;
+        label n = 0;
+        if (listStart(f, p, "boundary", n) != '(')
+        {
+            fileFatal(f, p, "boundary", "Expected '(' to start the list of patches.");
+        }
+        for (std::size_t i = f.body; i < p; ++i) if (text[i] != '\n') text[i] = ' ';
+        std::size_t close = text.size();
+        while (close > p)
+        {
+            --close;
+            std::size_t q = close;
+            if (text[q] == ')') break;
+        }
+        if (close <= p || text[close] != ')')
+        {
+            fileFatal(f, text.size(), "boundary", "The list of patches has no closing ')'.");
+        }
+        text[close] = ' ';
+        const dictionary d = dictionary::parse(text, f.path.string());
+        std::vector<word> names;
+        for (const word& k : d.toc()) if (k != "FoamFile") names.push_back(k);
+        if (label(names.size()) != n)
+        {
+            fileFatal(f, f.body, "boundary", msg() << "The boundary list says " << n << " patches but has "
+                      << names.size() << ".");
+        }
+        label start = nInternalFaces();
+        for (const word& name : names)
+        {
+            polyPatch pp;
+            pp.name = name;
+            pp.dict = d.subDict(name);
+            pp.type = pp.dict.get<word>("type");
+            pp.nFaces = pp.dict.get<label>("nFaces");
+            pp.startFace = pp.dict.get<label>("startFace");
+            pp.dict.readIfPresent("inGroups", pp.inGroups);
+            if (pp.startFace != start || pp.nFaces < 0)
+            {
+                fatalIOError(msg() << "Patch " << name << " starts at face " << pp.startFace
+                             << " with " << pp.nFaces << " faces; it must start at face " << start
+                             << " (the patches follow the " << nInternalFaces()
+                             << " internal faces in order, without gaps).",
+                             pp.dict.location("startFace"), pp.dict.scopedKey("startFace"), {}, fn);
+            }
+            start += pp.nFaces;
+            boundary_.push_back(std::move(pp));
+        }
+        if (start != nFaces())
+        {
+            fileFatal(f, f.body, "boundary", msg() << "The patches end at face " << start << " but the mesh has "
+                      << nFaces() << " faces: the boundary does not belong to this mesh.");
+        }
+    }
+    calcGeometry();
+}
+
+void polyMesh::check(const fs::path& facesFile, const fs::path& ownerFile, const fs::path& neighbourFile)
+{
+    (void)facesFile;
+    label maxCell = -1;
+    for (std::size_t f = 0; f < owner_.size(); ++f)
+    {
+        if (owner_[f] < 0)
+        {
+            fatalIOError(msg() << "Face " << f << " has a negative owner cell " << owner_[f] << ".",
+                         SourceLocation{ownerFile.string(), 0}, "owner", {}, fn);
+        }
+        maxCell = std::max(maxCell, owner_[f]);
+    }
+    for (std::size_t f = 0; f < neighbour_.size(); ++f)
+    {
+        if (neighbour_[f] < 0 || neighbour_[f] == owner_[f])
+        {
+            fatalIOError(msg() << "Internal face " << f << " has neighbour cell " << neighbour_[f]
+                         << (neighbour_[f] < 0 ? " (negative)" : " (its own owner)") << ".",
+                         SourceLocation{neighbourFile.string(), 0}, "neighbour", {}, fn);
+        }
+        maxCell = std::max(maxCell, neighbour_[f]);
+    }
+    nCells_ = maxCell + 1;
+
+    // cell -> faces, in face order (as OpenFOAM's cells())
+    cellOffsets_.assign(std::size_t(nCells_) + 1, 0);
+    for (label c : owner_) ++cellOffsets_[std::size_t(c) + 1];
+    for (label c : neighbour_) ++cellOffsets_[std::size_t(c) + 1];
+    for (std::size_t c = 0; c < std::size_t(nCells_); ++c) cellOffsets_[c + 1] += cellOffsets_[c];
+    cellFaces_.resize(std::size_t(cellOffsets_.back()));
+    std::vector<label> fill(cellOffsets_.begin(), cellOffsets_.end() - 1);
+    for (std::size_t f = 0; f < owner_.size(); ++f)
+    {
+        cellFaces_[std::size_t(fill[std::size_t(owner_[f])]++)] = label(f);
+        if (f < neighbour_.size()) cellFaces_[std::size_t(fill[std::size_t(neighbour_[f])]++)] = label(f);
+    }
+    for (label c = 0; c < nCells_; ++c)
+    {
+        if (cellOffsets_[c + 1] - cellOffsets_[c] < 4)
+        {
+            fatalIOError(msg() << "Cell " << c << " has " << cellOffsets_[c + 1] - cellOffsets_[c]
+                         << " faces; a cell needs at least 4. The owner and neighbour lists are damaged.",
+                         SourceLocation{ownerFile.string(), 0}, "owner", {}, fn);
+        }
+    }
+}
+
+void polyMesh::calcGeometry()
+{
+    const label nf = nFaces();
+    faceCentres_.resize(std::size_t(nf));
+    faceAreas_.resize(std::size_t(nf));
+    // as primitiveMesh::makeFaceCentresAndAreas: triangles around the point average
+    #pragma omp parallel for schedule(static)
+    for (label f = 0; f < nf; ++f)
+    {
+        const label* lab = faceLabels_.data() + faceOffsets_[f];
+        const label n = faceOffsets_[f + 1] - faceOffsets_[f];
+        const Vec3* P = points_.data();
+        if (n == 3)
+        {
+            const Vec3 &a = P[lab[0]], &b = P[lab[1]], &c = P[lab[2]];
+            faceCentres_[f] = (1.0 / 3.0) * (a + b + c);
+            const Vec3 u = b - a, v = c - a;
+            faceAreas_[f] = 0.5 * Vec3(u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x);
+            continue;
+        }
+        Vec3 est;
+        for (label i = 0; i < n; ++i) est += P[lab[i]];
+        est = est / scalar(n);
+        Vec3 sumN, sumAc;
+        scalar sumA = 0;
+        for (label i = 0; i < n; ++i)
+        {
+            const Vec3& a = P[lab[i]];
+            const Vec3& b = P[lab[i + 1 == n ? 0 : i + 1]];
+            const Vec3 u = b - a, v = est - a;
+            const Vec3 nn(u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x);
+            const scalar ar = mag(nn);
+            sumN += nn;
+            sumA += ar;
+            sumAc += ar * (a + b + est);
+        }
+        if (sumA < 1e-150)
+        {
+            faceCentres_[f] = est;
+            faceAreas_[f] = Vec3();
+        }
+        else
+        {
+            faceCentres_[f] = (1.0 / 3.0) * sumAc / sumA;
+            faceAreas_[f] = 0.5 * sumN;
+        }
+    }
+
+    // as primitiveMesh::makeCellCentresAndVols: pyramids to the face-centre average
+    cellCentres_.resize(std::size_t(nCells_));
+    cellVolumes_.resize(std::size_t(nCells_));
+    #pragma omp parallel for schedule(static)
+    for (label c = 0; c < nCells_; ++c)
+    {
+        const label b = cellOffsets_[c], e = cellOffsets_[c + 1];
+        Vec3 est;
+        for (label k = b; k < e; ++k) est += faceCentres_[cellFaces_[k]];
+        est = est / scalar(e - b);
+        Vec3 ctr;
+        scalar vol = 0;
+        for (label k = b; k < e; ++k)
+        {
+            const label f = cellFaces_[k];
+            const scalar sign = owner_[f] == c ? 1.0 : -1.0;
+            const scalar pyr3 = sign * dot(faceAreas_[f], faceCentres_[f] - est);
+            ctr += pyr3 * (0.75 * faceCentres_[f] + 0.25 * est);
+            vol += pyr3;
+        }
+        cellCentres_[c] = std::abs(vol) > 1e-150 ? ctr / vol : est;
+        cellVolumes_[c] = vol / 3.0;
+    }
+}
+
+} // namespace foam
+} // namespace sph
