@@ -1,0 +1,223 @@
+"""The OpenFOAM mesh reader and cell locator (src/sph/foam, through sphLocatePoints) against
+OpenFOAM's own meshes and VTK's vtkStaticCellLocator (pyvista's OpenFOAMReader).
+
+Meshes are made here by OpenFOAM v1912's blockMesh from tests/data/meshes/skewedBlock:
+  - skewed:  the parallelepiped block (planar faces, no right angle), finer;
+  - twisted: one vertex moved, so the faces are not planar;
+  - poly:    polyDualMesh of the twisted block: general polyhedra;
+each written ascii, binary (faceCompactList) and compressed ascii (v1912 will not compress
+binary; the unit test covers a gzip'd binary mesh). Checked: every form gives the same cells;
+VTK's reader keeps OpenFOAM's cell order (each VTK cell's point average is located in that
+cell); located cells of random points equal VTK's, exactly for planar faces, and, where the
+faces are not planar (VTK: trilinear hexahedra / its polyhedron triangulation, OpenFOAM: face
+centre triangles), differing only for points next to a face shared by the two answers. For the
+polyhedra, VTK's tetrahedralisation of the cells (its vtkPolyhedron inside test is loose).
+Then the bad inputs: each a FOAM FATAL error naming the file and entry, the case unchanged.
+"""
+
+from __future__ import annotations
+
+import gzip
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from faults import assert_unchanged, expect_fatal, expect_ok, run_app, snapshot
+from sphcase import ROOT, env
+
+pv = pytest.importorskip("pyvista")
+vtk = pytest.importorskip("vtk")
+
+pytestmark = pytest.mark.skipif(shutil.which("blockMesh") is None, reason="OpenFOAM blockMesh not available")
+
+DATA = ROOT / "tests" / "data" / "meshes" / "skewedBlock"
+FORMS = {"ascii": ("ascii", "off"), "binary": ("binary", "off"), "asciiGz": ("ascii", "on")}
+
+
+def foam(tool: str, case: Path, *args) -> None:
+    proc = subprocess.run([tool, "-case", str(case), *args], capture_output=True, text=True, env=env(),
+                          timeout=120)
+    assert proc.returncode == 0 and "FOAM FATAL" not in proc.stdout + proc.stderr, proc.stdout[-2000:]
+
+
+def make_case(root: Path, kind: str, form: str) -> Path:
+    case = root / f"{kind}-{form}"
+    shutil.copytree(DATA / "system", case / "system")
+    fmt, compression = FORMS[form]
+    cd = case / "system" / "controlDict"
+    cd.write_text(re.sub(r"writeCompression \w+", f"writeCompression {compression}",
+                         re.sub(r"writeFormat \s*\w+", f"writeFormat {fmt}", cd.read_text())))
+    bm = case / "system" / "blockMeshDict"
+    text = bm.read_text().replace("(4 3 2)", "(12 9 6)")
+    if kind != "skewed":
+        text = text.replace("(1.4 1.0 0.5)", "(1.6 1.2 0.7)")
+    if kind == "poly":
+        text = text.replace("(12 9 6)", "(6 5 4)")
+    bm.write_text(text)
+    foam("blockMesh", case)
+    if kind == "poly":
+        foam("polyDualMesh", case, "80", "-overwrite")
+    (case / "case.foam").touch()
+    return case
+
+
+@pytest.fixture(scope="module")
+def cases(tmp_path_factory):
+    root = tmp_path_factory.mktemp("foamMesh")
+    return {(k, f): make_case(root, k, f) for k in ("skewed", "twisted", "poly") for f in FORMS}
+
+
+def locate(case: Path, pts: np.ndarray) -> np.ndarray:
+    pfile = case / "points.txt"
+    np.savetxt(pfile, pts, fmt="%.17g")
+    res = expect_ok(run_app("sphLocatePoints", case, "-points", pfile, threads=2))
+    return np.array([int(line) for line in res.out.split()], dtype=np.int64)
+
+
+def vtk_mesh(case: Path):
+    reader = pv.OpenFOAMReader(str(case / "case.foam"))
+    reader.disable_all_patch_arrays()
+    reader.enable_patch_array("internalMesh")
+    reader.cell_to_point_creation = False
+    return reader.read()["internalMesh"]
+
+
+def vtk_locate(mesh, pts: np.ndarray, tets: bool = False) -> np.ndarray:
+    """VTK's cells of pts; with tets, in VTK's tetrahedralisation of the mesh (mapped back to
+    the cells): VTK's own polyhedron cell test is loose (points a tenth of the block outside
+    the mesh are 'inside'), its tets are exact."""
+    if tets:
+        marked = mesh.copy()
+        marked.cell_data["cell"] = np.arange(mesh.n_cells)
+        tet = marked.triangulate()
+    loc = vtk.vtkStaticCellLocator()
+    loc.SetDataSet(tet if tets else mesh)
+    loc.BuildLocator()
+    found = np.array([loc.FindCell(p) for p in pts], dtype=np.int64)
+    if tets:
+        found = np.where(found >= 0, tet.cell_data["cell"][np.maximum(found, 0)], -1)
+    return found
+
+
+def random_points(mesh, n: int = 3000, seed: int = 3) -> np.ndarray:
+    lo, hi = np.array(mesh.bounds[0::2]), np.array(mesh.bounds[1::2])
+    pad = 0.05 * (hi - lo)
+    return np.random.default_rng(seed).uniform(lo - pad, hi + pad, size=(n, 3))
+
+
+@pytest.mark.parametrize("kind", ["skewed", "twisted", "poly"])
+def test_against_vtk(cases, kind):
+    mesh = vtk_mesh(cases[kind, "ascii"])
+    info = expect_ok(run_app("sphLocatePoints", cases[kind, "ascii"], "-info")).out
+    assert f"nCells {mesh.n_cells}" in info and f"nPoints {mesh.n_points}" in info
+    volume = float(re.search(r"volume (\S+)", info).group(1))
+    if kind == "skewed":
+        assert volume == pytest.approx(0.4, rel=1e-13)
+    else:   # OpenFOAM's own sum (checkMesh prints 6 digits)
+        out = subprocess.run(["checkMesh", "-case", str(cases[kind, "ascii"])], capture_output=True,
+                             text=True, env=env(), timeout=120).stdout
+        assert volume == pytest.approx(float(re.search(r"Total volume = (\S+?)\.?\s", out).group(1)), rel=2e-6)
+
+    # VTK keeps OpenFOAM's cell order: cell i's point average lies in our cell i
+    centroids = np.array([mesh.points[mesh.get_cell(i).point_ids].mean(axis=0) for i in range(mesh.n_cells)])
+    assert (locate(cases[kind, "ascii"], centroids) == np.arange(mesh.n_cells)).all()
+
+    pts = random_points(mesh)
+    ours = {form: locate(cases[kind, form], pts) for form in FORMS}
+    assert (ours["binary"] == ours["ascii"]).all() and (ours["asciiGz"] == ours["ascii"]).all()
+    theirs = vtk_locate(mesh, pts, tets=kind == "poly")
+    differ = np.flatnonzero(ours["ascii"] != theirs)
+    inside = (ours["ascii"] >= 0).sum()
+    assert inside > 0.2 * len(pts)
+    if kind == "skewed":
+        assert differ.size == 0, differ[:10]
+        return
+    assert differ.size < 0.03 * len(pts), differ.size
+    for i in differ:
+        a, b = ours["ascii"][i], theirs[i]
+        # the two answers are face neighbours, or the point is at the boundary
+        if a >= 0 and b >= 0:
+            shared = set(mesh.get_cell(a).point_ids) & set(mesh.get_cell(b).point_ids)
+            assert len(shared) >= 3, (i, a, b)
+        else:
+            c = a if a >= 0 else b
+            bounds = np.array(mesh.get_cell(c).bounds)
+            h = np.linalg.norm(bounds[1::2] - bounds[0::2])
+            surf = mesh.extract_surface()
+            d = abs(surf.compute_implicit_distance(pv.PolyData(pts[i:i + 1]))["implicit_distance"][0])
+            assert d < 0.05 * h, (i, a, b, d, h)
+
+
+# ---------------------------------------------------------------------------- bad input
+
+def _edit(path: Path, fn) -> None:
+    path.write_bytes(fn(path.read_bytes()))
+
+
+FAULTS = {
+    "noPolyMesh": (lambda c: shutil.rmtree(c / "constant" / "polyMesh"), ("constant/polyMesh/points", "cannot find")),
+    "missingNeighbour": (lambda c: (c / "constant/polyMesh/neighbour").unlink(),
+                         ("constant/polyMesh/neighbour", "cannot find")),
+    "wrongClass": (lambda c: _edit(c / "constant/polyMesh/owner",
+                                   lambda b: b.replace(b"labelList", b"faceList", 1)),
+                   ("constant/polyMesh/owner", "wrong class 'faceList'", "class")),
+    "ownerTooShort": (lambda c: _edit(c / "constant/polyMesh/owner",
+                                      lambda b: re.sub(rb"\n(\d+)\n\(\n\d+\n",
+                                                       lambda m: b"\n%d\n(\n" % (int(m.group(1)) - 1), b, 1)),
+                      ("constant/polyMesh/owner", "entries", "faces")),
+    "pointPastEnd": (lambda c: _edit(c / "constant/polyMesh/faces",
+                                     lambda b: re.sub(rb"\n4\(\d+ ", b"\n4(99999 ", b, 1)),
+                     ("constant/polyMesh/faces", "uses point 99999")),
+    "binaryCutShort": (lambda c: _edit(c / "constant/polyMesh/points", lambda b: b[:len(b) // 2]),
+                       ("constant/polyMesh/points", "cut short")),
+    "gzipCutShort": (lambda c: _edit(c / "constant/polyMesh/points.gz", lambda b: b[:len(b) // 2]),
+                     ("constant/polyMesh/points.gz", "cut short")),
+    "gzipGarbage": (lambda c: _edit(c / "constant/polyMesh/owner.gz", lambda b: b[:20] + b"\0" * 50 + b[70:]),
+                    ("constant/polyMesh/owner.gz",)),
+    "boundaryTooFew": (lambda c: _edit(c / "constant/polyMesh/boundary",
+                                       lambda b: re.sub(rb"nFaces(\s+)(\d+);",
+                                                        lambda m: b"nFaces%s%d;" % (m.group(1), int(m.group(2)) - 1),
+                                                        b, 1)),
+                       ("constant/polyMesh/boundary", "startFace", "bottom")),
+}
+FORM_OF = {"binaryCutShort": "binary", "gzipCutShort": "asciiGz", "gzipGarbage": "asciiGz"}
+
+
+@pytest.mark.parametrize("fault", sorted(FAULTS))
+def test_bad_mesh(cases, tmp_path, fault):
+    case = tmp_path / "case"
+    shutil.copytree(cases["skewed", FORM_OF.get(fault, "ascii")], case)
+    breaker, needles = FAULTS[fault]
+    breaker(case)
+    before = snapshot(case)
+    expect_fatal(run_app("sphLocatePoints", case, "-info"), *needles)
+    assert_unchanged(case, before)
+
+
+@pytest.mark.parametrize("meshCase, needles", [
+    ('"../interFoam"', ("meshCase", "interFoam", "does not exist", "system/probesDict")),
+    ('"../empty"', ("meshCase", "no constant/polyMesh", "system/probesDict")),
+])
+def test_bad_mesh_case(cases, tmp_path, meshCase, needles):
+    case = tmp_path / "sph"
+    (case / "system").mkdir(parents=True)
+    (tmp_path / "empty").mkdir()
+    (case / "system" / "probesDict").write_text(f"FoamFile {{ format ascii; class dictionary; }}\n"
+                                                f"meshCase {meshCase};\n")
+    before = snapshot(tmp_path)
+    expect_fatal(run_app("sphLocatePoints", case, "-dict", "system/probesDict", "-info"), *needles)
+    assert_unchanged(tmp_path, before)
+
+
+def test_mesh_case_relative(cases, tmp_path):
+    """meshCase "../<case>" reads the other case's mesh."""
+    case = tmp_path / "sph"
+    (case / "system").mkdir(parents=True)
+    shutil.copytree(cases["skewed", "binary"], tmp_path / "interFoam")
+    (case / "system" / "probesDict").write_text('meshCase "../interFoam";\n')
+    out = expect_ok(run_app("sphLocatePoints", case, "-dict", "system/probesDict", "-info")).out
+    assert "nCells 648" in out
