@@ -147,7 +147,7 @@ def test_against_vtk(cases, kind):
             c = a if a >= 0 else b
             bounds = np.array(mesh.get_cell(c).bounds)
             h = np.linalg.norm(bounds[1::2] - bounds[0::2])
-            surf = mesh.extract_surface()
+            surf = mesh.extract_surface(algorithm="dataset_surface")
             d = abs(surf.compute_implicit_distance(pv.PolyData(pts[i:i + 1]))["implicit_distance"][0])
             assert d < 0.05 * h, (i, a, b, d, h)
 
