@@ -139,20 +139,26 @@ bool cellLocator::inCell(const Vec3& p, label c) const
         const label f = cf[k];
         const Vec3 e = fc[f] - cc;
         const label b = fo[f], n = fo[f + 1] - b;
+        // barycentric coordinates of q in the tets (0, e, a_i, a_i+1): the plane
+        // through 0, e, a_i is shared by two tets, so its det is computed once
+        Vec3 a = P[fl[b]] - cc;
+        scalar s = det3(e, a, q);
         for (label i = 0; i < n; ++i)
         {
-            const Vec3 a = P[fl[b + i]] - cc;
-            const Vec3 bb = P[fl[b + (i + 1 == n ? 0 : i + 1)]] - cc;
-            // barycentric coordinates of q in the tet (0, e, a, bb)
-            const scalar d = det3(e, a, bb);
-            if (d == 0) continue;
-            const scalar l1 = det3(q, a, bb) / d;
-            if (l1 < -tol) continue;
-            const scalar l2 = det3(e, q, bb) / d;
-            if (l2 < -tol) continue;
-            const scalar l3 = det3(e, a, q) / d;
-            if (l3 < -tol || l1 + l2 + l3 > 1 + tol) continue;
-            return true;
+            const Vec3 an = P[fl[b + (i + 1 == n ? 0 : i + 1)]] - cc;
+            const scalar sn = det3(e, an, q);
+            const scalar d = det3(e, a, an);
+            if (d != 0)
+            {
+                const scalar l3 = s / d, l2 = -sn / d;
+                if (l3 >= -tol && l2 >= -tol)
+                {
+                    const scalar l1 = det3(q, a, an) / d;
+                    if (l1 >= -tol && l1 + l2 + l3 <= 1 + tol) return true;
+                }
+            }
+            a = an;
+            s = sn;
         }
     }
     return false;
@@ -181,10 +187,37 @@ label cellLocator::findCell(const Vec3& p) const
 
 std::vector<label> cellLocator::findCells(const std::vector<Vec3>& pts) const
 {
-    std::vector<label> cells(pts.size());
+    std::vector<label> cells(pts.size(), -1);
+    if (binCells_.empty()) return cells;
+    // visit the points bin by bin (a counting sort): neighbouring queries then
+    // touch the same cells, faces and points, which is several times faster
+    // than random order on a large mesh
+    const std::size_t nBins = binOffsets_.size() - 1;
+    std::vector<std::int64_t> bin(pts.size());
+    std::vector<std::int64_t> start(nBins + 2, 0);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+    {
+        const Vec3& p = pts[i];
+        std::int64_t b[3];
+        bool in = true;
+        for (int d = 0; d < 3; ++d)
+        {
+            in = in && p[d] >= lo_[d] && p[d] <= hi_[d];
+            b[d] = in ? std::min<std::int64_t>(std::int64_t((p[d] - lo_[d]) * inv_[d]), n_[d] - 1) : 0;
+        }
+        bin[i] = in ? (b[2] * n_[1] + b[1]) * n_[0] + b[0] : std::int64_t(nBins);
+        ++start[std::size_t(bin[i]) + 1];
+    }
+    for (std::size_t b = 0; b + 1 < start.size(); ++b) start[b + 1] += start[b];
+    std::vector<std::int64_t> order(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) order[std::size_t(start[std::size_t(bin[i])]++)] = std::int64_t(i);
     const std::int64_t n = std::int64_t(pts.size());
     #pragma omp parallel for schedule(dynamic, 4096)
-    for (std::int64_t i = 0; i < n; ++i) cells[std::size_t(i)] = findCell(pts[std::size_t(i)]);
+    for (std::int64_t k = 0; k < n; ++k)
+    {
+        const std::size_t i = std::size_t(order[std::size_t(k)]);
+        if (bin[i] < std::int64_t(nBins)) cells[i] = findCell(pts[i]);
+    }
     return cells;
 }
 
