@@ -221,3 +221,65 @@ def test_mesh_case_relative(cases, tmp_path):
     (case / "system" / "probesDict").write_text('meshCase "../interFoam";\n')
     out = expect_ok(run_app("sphLocatePoints", case, "-dict", "system/probesDict", "-info")).out
     assert "nCells 648" in out
+
+
+# ---------------------------------------------------------------------------- a VOF case's fields
+
+ALPHA = """FoamFile { version 2.0; format ascii; class volScalarField; object alpha.water; }
+dimensions [0 0 0 0 0 0 0];
+internalField uniform 0;
+boundaryField { ".*" { type zeroGradient; } }
+"""
+SET_FIELDS = """FoamFile { version 2.0; format ascii; class dictionary; object setFieldsDict; }
+defaultFieldValues ( volScalarFieldValue alpha.water 0 );
+regions ( boxToCell { box (0 0 0) (0.7 0.5 0.2); fieldValues ( volScalarFieldValue alpha.water 1 ); } );
+"""
+
+
+@pytest.mark.parametrize("form", sorted(FORMS))
+def test_vof_time_directories(cases, tmp_path, form):
+    """alpha.water as setFields writes it (binary / ascii / compressed), and a uniform one in a
+    later time directory, read at the located cells and compared with VTK's cell data."""
+    case = tmp_path / "vof"
+    shutil.copytree(cases["skewed", form], case)
+    (case / "0").mkdir()
+    (case / "0" / "alpha.water").write_text(ALPHA)
+    (case / "system" / "setFieldsDict").write_text(SET_FIELDS)
+    foam("setFields", case)
+    written = sorted(p.name for p in (case / "0").iterdir())
+    assert written == (["alpha.water.gz"] if form == "asciiGz" else ["alpha.water"]), written
+    (case / "0.5").mkdir()
+    (case / "0.5" / "alpha.water").write_text(ALPHA)
+
+    reader = pv.OpenFOAMReader(str(case / "case.foam"))
+    reader.disable_all_patch_arrays()
+    reader.enable_patch_array("internalMesh")
+    reader.set_active_time_value(0.0)
+    mesh = reader.read()["internalMesh"]
+    alpha = np.asarray(mesh.cell_data["alpha.water"])
+    assert 0 < alpha.sum() < mesh.n_cells
+
+    pts = random_points(mesh, 500, seed=5)
+    pfile = tmp_path / "points.txt"
+    np.savetxt(pfile, pts, fmt="%.17g")
+    out = expect_ok(run_app("sphLocatePoints", case, "-points", pfile, "-field", "alpha.water", "-time", "0")).out
+    table = np.array([line.split() for line in out.splitlines()], dtype=float)
+    cells = table[:, 0].astype(int)
+    assert (cells == vtk_locate(mesh, pts)).all()
+    assert (table[cells >= 0, 1] == alpha[cells[cells >= 0]]).all()
+
+    latest = expect_ok(run_app("sphLocatePoints", case, "-points", pfile, "-field", "alpha.water")).out
+    assert all(line.split()[1] == "0" for line in latest.splitlines())
+
+
+def test_field_of_another_mesh(cases, tmp_path):
+    case = tmp_path / "vof"
+    shutil.copytree(cases["skewed", "ascii"], case)
+    (case / "0").mkdir()
+    (case / "0" / "alpha.water").write_text(
+        ALPHA.replace("uniform 0", "nonuniform List<scalar> 3(0 1 0)"))
+    (tmp_path / "p.txt").write_text("0.5 0.4 0.2\n")
+    before = snapshot(case)
+    expect_fatal(run_app("sphLocatePoints", case, "-points", tmp_path / "p.txt", "-field", "alpha.water"),
+                 "0/alpha.water", "internalField", "3 values", "648 cells")
+    assert_unchanged(case, before)

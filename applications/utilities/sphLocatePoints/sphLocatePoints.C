@@ -15,6 +15,9 @@ Description
         -points FILE  "x y z" per line; prints one cell index per line
         -random N     N points uniform in the mesh's bounding box; prints the
                       times of reading, building and locating only
+        -field NAME   with -points: also print the cell's value of the
+                      volScalarField NAME (e.g. alpha.water) of time -time, or
+                      of the latest time directory
         -info         print the counts and the total volume
 \*---------------------------------------------------------------------------*/
 #include "argList.H"
@@ -49,6 +52,7 @@ try
     args.addOption("dict", "file", "Dictionary (relative to the case) with an optional meshCase entry");
     args.addOption("points", "file", "Points, 'x y z' per line; print one cell index per line");
     args.addOption("random", "N", "Locate N random points in the bounding box; print timings");
+    args.addOption("field", "name", "With -points: print each cell's value of this volScalarField too");
     args.addBoolOption("info", "Print the counts and the total volume");
     args.parse();
 
@@ -85,8 +89,30 @@ try
         Vec3 p;
         while (is >> p.x >> p.y >> p.z) pts.push_back(p);
         const auto cells = locator.findCells(pts);
+        std::vector<scalar> field;
+        if (args.found("field"))
+        {
+            const auto times = foam::timeDirectories(meshCase);
+            if (!args.found("time") && times.empty())
+            {
+                fatalError(msg() << "No time directory in " << meshCase.string() << " to read "
+                           << args.option("field") << " from.", "sphLocatePoints");
+            }
+            const std::string time = args.optionOrDefault("time", times.empty() ? "" : times.back());
+            field = foam::readVolScalarField(meshCase, time, args.option("field"), mesh.nCells());
+        }
         std::string out;
-        for (label c : cells) out += std::to_string(c) + '\n';
+        char buf[40];
+        for (label c : cells)
+        {
+            out += std::to_string(c);
+            if (!field.empty())
+            {
+                std::snprintf(buf, sizeof buf, " %.17g", c >= 0 ? field[std::size_t(c)] : 0.0);
+                out += buf;
+            }
+            out += '\n';
+        }
         std::fwrite(out.data(), 1, out.size(), stdout);
     }
     if (args.found("random"))
