@@ -283,3 +283,15 @@ def test_field_of_another_mesh(cases, tmp_path):
     expect_fatal(run_app("sphLocatePoints", case, "-points", tmp_path / "p.txt", "-field", "alpha.water"),
                  "0/alpha.water", "internalField", "3 values", "648 cells")
     assert_unchanged(case, before)
+
+
+def test_one_cell_binary(tmp_path):
+    """v1912 writes an empty binary list as a bare "0" (no parentheses): the neighbour of one cell."""
+    case = tmp_path / "one"
+    shutil.copytree(DATA / "system", case / "system")
+    bm = case / "system" / "blockMeshDict"
+    bm.write_text(bm.read_text().replace("(4 3 2)", "(1 1 1)"))
+    foam("blockMesh", case)
+    assert b"(" not in (case / "constant/polyMesh/neighbour").read_bytes().split(b"FoamFile", 1)[1].split(b"}", 1)[1]
+    out = expect_ok(run_app("sphLocatePoints", case, "-info")).out
+    assert "nCells 1\n" in out and "nInternalFaces 0\n" in out and "volume 0.39999999999999" in out

@@ -26,6 +26,9 @@ namespace
 
 const char* const fn = "sph::foam::polyMesh";
 
+// binary vectorFields are read straight into Vec3 storage
+static_assert(sizeof(Vec3) == 3 * sizeof(scalar), "Vec3 is three packed scalars");
+
 //- 1-based line of text position 'pos' (error messages only)
 int lineAt(const std::string& text, std::size_t pos)
 {
@@ -374,7 +377,7 @@ std::vector<Vec3> readVectorList(const foamFile& f, std::size_t& pos, const std:
     v.resize(std::size_t(n));
     if (f.format == "binary")
     {
-        readBinary(f, pos, what, 3 * v.size(), f.scalarBytes, false, &v[0].x);
+        readBinary(f, pos, what, 3 * v.size(), f.scalarBytes, false, reinterpret_cast<scalar*>(v.data()));
         return v;
     }
     for (Vec3& x : v) x = one();
