@@ -17,7 +17,7 @@ Then the bad inputs: each a FOAM FATAL error naming the file and entry, the case
 
 from __future__ import annotations
 
-import gzip
+import io
 import re
 import shutil
 import subprocess
@@ -295,3 +295,27 @@ def test_one_cell_binary(tmp_path):
     assert b"(" not in (case / "constant/polyMesh/neighbour").read_bytes().split(b"FoamFile", 1)[1].split(b"}", 1)[1]
     out = expect_ok(run_app("sphLocatePoints", case, "-info")).out
     assert "nCells 1\n" in out and "nInternalFaces 0\n" in out and "volume 0.39999999999999" in out
+
+
+@pytest.mark.parametrize("kind", ["skewed", "twisted", "poly"])
+def test_geometry_against_openfoam(cases, tmp_path, kind):
+    """Cell centres and volumes against postProcess -func writeCellCentres / writeCellVolumes
+    (17 digits), on non-planar faces and polyhedra too."""
+    case = tmp_path / kind
+    shutil.copytree(cases[kind, "binary"], case)
+    (case / "0").mkdir(exist_ok=True)
+    cd = case / "system" / "controlDict"    # OpenFOAM's values in ascii, 17 digits
+    cd.write_text(re.sub(r"writeFormat \s*\w+", "writeFormat ascii", cd.read_text()))
+    foam("postProcess", case, "-func", "writeCellCentres", "-time", "0")
+    foam("postProcess", case, "-func", "writeCellVolumes", "-time", "0")
+
+    def internal(name: str, width: int) -> np.ndarray:
+        body = (case / "0" / name).read_text().split("internalField", 1)[1]
+        values = body.split("\n(\n", 1)[1].split("\n)\n", 1)[0]
+        return np.array(values.replace("(", " ").replace(")", " ").split(), dtype=float).reshape(-1, width)
+
+    ofC, ofV = internal("C", 3), internal("V", 1)[:, 0]
+    ours = np.loadtxt(io.StringIO(expect_ok(run_app("sphLocatePoints", case, "-cells")).out))
+    assert ours.shape == (len(ofV), 4)
+    assert np.abs(ours[:, :3] - ofC).max() < 1e-14           # round-off: 7e-16 seen
+    assert np.abs(ours[:, 3] - ofV).max() < 1e-13 * ofV.max()   # 2e-15 seen

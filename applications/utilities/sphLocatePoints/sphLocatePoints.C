@@ -19,6 +19,7 @@ Description
                       volScalarField NAME (e.g. alpha.water) of time -time, or
                       of the latest time directory
         -info         print the counts and the total volume
+        -cells        print each cell's centre and volume ("x y z V" per line)
 \*---------------------------------------------------------------------------*/
 #include "argList.H"
 #include "cellLocator.H"
@@ -53,6 +54,7 @@ try
     args.addOption("points", "file", "Points, 'x y z' per line; print one cell index per line");
     args.addOption("random", "N", "Locate N random points in the bounding box; print timings");
     args.addOption("field", "name", "With -points: print each cell's value of this volScalarField too");
+    args.addBoolOption("cells", "Print each cell's centre and volume");
     args.addBoolOption("info", "Print the counts and the total volume");
     args.parse();
 
@@ -76,6 +78,18 @@ try
         std::printf("nPoints %lld\nnFaces %lld\nnInternalFaces %lld\nnCells %lld\nnPatches %zu\nvolume %.17g\n",
                     (long long)mesh.nPoints(), (long long)mesh.nFaces(), (long long)mesh.nInternalFaces(),
                     (long long)mesh.nCells(), mesh.boundary().size(), vol);
+    }
+    if (args.found("cells"))
+    {
+        std::string out;
+        char buf[128];
+        for (label c = 0; c < mesh.nCells(); ++c)
+        {
+            const Vec3& x = mesh.cellCentres()[std::size_t(c)];
+            std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g\n", x.x, x.y, x.z, mesh.cellVolumes()[std::size_t(c)]);
+            out += buf;
+        }
+        std::fwrite(out.data(), 1, out.size(), stdout);
     }
     if (args.found("points"))
     {
