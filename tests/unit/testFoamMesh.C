@@ -200,6 +200,50 @@ TEST(foamMesh, readsEveryForm)
     fs::remove_all(gzCase);
 }
 
+//- A binary list of 'bytes'-wide values in OpenFOAM's layout: "\nN\n(" raw ")"
+template<class T, class V>
+std::string binaryList(const std::vector<V>& v)
+{
+    std::string s = "\n" + std::to_string(v.size()) + "\n(";
+    for (const V& x : v) { const T y = T(x); s.append(reinterpret_cast<const char*>(&y), sizeof y); }
+    return s + ")\n";
+}
+
+TEST(foamMesh, readsOtherArch)
+{
+    // label=64 and scalar=32 binary files, as a WM_LABEL_SIZE=64 / single-precision build writes
+    const foam::polyMesh ascii(data / "ascii");
+    const fs::path dir = copyCase("binary", "arch");
+    const fs::path pm = dir / "constant" / "polyMesh";
+    const auto rewrite = [&](const char* name, const std::string& data, const std::string& arch) {
+        const foam::foamFile f = foam::foamFile::read(pm / name);
+        spit(pm / name, replaced(f.text.substr(0, f.body), "LSB;label=32;scalar=64", arch) + "\n" + data);
+    };
+    rewrite("owner", binaryList<std::int64_t>(ascii.owner()), "LSB;label=64;scalar=64");
+    rewrite("neighbour", binaryList<std::int64_t>(ascii.neighbour()), "LSB;label=64;scalar=64");
+    rewrite("faces", binaryList<std::int64_t>(ascii.faceOffsets()) + binaryList<std::int64_t>(ascii.faceLabels()),
+            "LSB;label=64;scalar=64");
+    std::vector<scalar> xyz;
+    for (const Vec3& p : ascii.points()) { xyz.push_back(p.x); xyz.push_back(p.y); xyz.push_back(p.z); }
+    std::string pts = binaryList<float>(xyz);
+    pts.replace(1, std::to_string(xyz.size()).size(), std::to_string(ascii.nPoints()));   // N is the point count
+    rewrite("points", pts, "LSB;label=32;scalar=32");
+
+    const foam::polyMesh m(dir);
+    EXPECT_EQ(m.owner(), ascii.owner());
+    EXPECT_EQ(m.neighbour(), ascii.neighbour());
+    EXPECT_EQ(m.faceLabels(), ascii.faceLabels());
+    ASSERT_EQ(m.nPoints(), ascii.nPoints());
+    for (label i = 0; i < m.nPoints(); ++i) EXPECT_NEAR(mag(m.points()[i] - ascii.points()[i]), 0, 1e-7);
+
+    // read with the wrong width: named, not garbage
+    spit(pm / "owner", replaced(slurp(pm / "owner"), "LSB;label=64", "LSB;label=32"));
+    const FatalError e = test::fatalOf([&] { foam::polyMesh bad(dir); });
+    EXPECT_TRUE(contains(e.message(), "arch")) << e.message();
+    EXPECT_TRUE(contains(e.where().file, "owner")) << e.where().file;
+    fs::remove_all(dir);
+}
+
 TEST(foamMesh, geometryAgainstOpenFOAM)
 {
     const foam::polyMesh m(data / "ascii");
