@@ -36,10 +36,18 @@ int lineAt(const std::string& text, std::size_t pos)
     return 1 + int(std::count(text.begin(), text.begin() + std::ptrdiff_t(pos), '\n'));
 }
 
+//- An error in file f at text position pos; 'what' is the entry named, unless
+//  it is the mesh file's own list ("points", "faces offsets"): then the file
+//  is the entry, and "points.points" would say it twice
 [[noreturn]] void fileFatal(const foamFile& f, std::size_t pos, const std::string& what,
                             const std::string& message)
 {
-    fatalIOError(message, SourceLocation{f.path.string(), lineAt(f.text, pos)}, what, {}, fn);
+    bool own = false;
+    for (const char* name : {"points", "faces", "owner", "neighbour", "boundary"})
+    {
+        own = own || what.rfind(name, 0) == 0;
+    }
+    fatalIOError(message, SourceLocation{f.path.string(), lineAt(f.text, pos)}, own ? "" : what, {}, fn);
 }
 
 //- The whole of a plain or gzip file (zlib reads both)
@@ -618,7 +626,7 @@ polyMesh::polyMesh(const fs::path& caseDir, const std::string& time)
                       << ": there is one neighbour per internal face.");
         }
     }
-    check(facesPath, ownerPath, neighbourPath);
+    check(ownerPath, neighbourPath);
 
     {
         const foamFile f = foamFile::read(where("boundary"));
@@ -633,14 +641,8 @@ polyMesh::polyMesh(const fs::path& caseDir, const std::string& time)
             fileFatal(f, p, "boundary", "Expected '(' to start the list of patches.");
         }
         for (std::size_t i = f.body; i < p; ++i) if (text[i] != '\n') text[i] = ' ';
-        std::size_t close = text.size();
-        while (close > p)
-        {
-            --close;
-            std::size_t q = close;
-            if (text[q] == ')') break;
-        }
-        if (close <= p || text[close] != ')')
+        const std::size_t close = text.rfind(')');
+        if (close == std::string::npos || close < p)
         {
             fileFatal(f, text.size(), "boundary", "The list of patches has no closing ')'.");
         }
@@ -683,16 +685,15 @@ polyMesh::polyMesh(const fs::path& caseDir, const std::string& time)
     calcGeometry();
 }
 
-void polyMesh::check(const fs::path& facesFile, const fs::path& ownerFile, const fs::path& neighbourFile)
+void polyMesh::check(const fs::path& ownerFile, const fs::path& neighbourFile)
 {
-    (void)facesFile;
     label maxCell = -1;
     for (std::size_t f = 0; f < owner_.size(); ++f)
     {
         if (owner_[f] < 0)
         {
             fatalIOError(msg() << "Face " << f << " has a negative owner cell " << owner_[f] << ".",
-                         SourceLocation{ownerFile.string(), 0}, "owner", {}, fn);
+                         SourceLocation{ownerFile.string(), 0}, "", {}, fn);
         }
         maxCell = std::max(maxCell, owner_[f]);
     }
@@ -702,7 +703,7 @@ void polyMesh::check(const fs::path& facesFile, const fs::path& ownerFile, const
         {
             fatalIOError(msg() << "Internal face " << f << " has neighbour cell " << neighbour_[f]
                          << (neighbour_[f] < 0 ? " (negative)" : " (its own owner)") << ".",
-                         SourceLocation{neighbourFile.string(), 0}, "neighbour", {}, fn);
+                         SourceLocation{neighbourFile.string(), 0}, "", {}, fn);
         }
         maxCell = std::max(maxCell, neighbour_[f]);
     }
@@ -726,7 +727,7 @@ void polyMesh::check(const fs::path& facesFile, const fs::path& ownerFile, const
         {
             fatalIOError(msg() << "Cell " << c << " has " << cellOffsets_[c + 1] - cellOffsets_[c]
                          << " faces; a cell needs at least 4. The owner and neighbour lists are damaged.",
-                         SourceLocation{ownerFile.string(), 0}, "owner", {}, fn);
+                         SourceLocation{ownerFile.string(), 0}, "", {}, fn);
         }
     }
 }

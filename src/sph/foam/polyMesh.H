@@ -144,8 +144,8 @@ public:
     const std::filesystem::path& meshDir() const { return meshDir_; }
 
 private:
-    void check(const std::filesystem::path& facesFile, const std::filesystem::path& ownerFile,
-               const std::filesystem::path& neighbourFile);
+    //- Cell labels valid; builds the cell -> faces lists
+    void check(const std::filesystem::path& ownerFile, const std::filesystem::path& neighbourFile);
     void calcGeometry();
 
     std::filesystem::path meshDir_;
