@@ -311,7 +311,9 @@ TEST(foamMesh, timeDirectoriesAndMeshCase)
     fs::create_directories(dir / "0.5" / "polyMesh");
     spit(dir / "0.5" / "polyMesh" / "points", replaced(pts, "\n(0 0 0)", "\n(-0.01 0 0)"));
     EXPECT_EQ(foam::polyMesh(dir, "0.5").points()[0].x, -0.01);
-    EXPECT_EQ(foam::polyMesh(dir, "10").points()[0].x, 0);
+    EXPECT_EQ(foam::polyMesh(dir, "10").points()[0].x, -0.01);   // the latest mesh before 10
+    EXPECT_EQ(foam::polyMesh(dir, "0.002").points()[0].x, 0);
+    EXPECT_EQ(foam::polyMesh(dir).points()[0].x, 0);
 
     // meshCase: a sibling case, relative to this one
     const fs::path sph = fs::temp_directory_path() / "sph4foam-testFoamMesh-sph";

@@ -505,10 +505,28 @@ polyMesh::polyMesh(const fs::path& caseDir, const std::string& time)
         fatalError(msg() << "The case directory " << caseDir.string() << " does not exist.", fn);
     }
     meshDir_ = caseDir / "constant" / "polyMesh";
-    const auto where = [&](const char* name) {
-        if (!time.empty())
+    // as OpenFOAM's findInstance: the latest time not after 'time' whose
+    // polyMesh holds the file, else constant
+    std::vector<std::pair<scalar, std::string>> times;
+    if (!time.empty())
+    {
+        scalar t = 0;
+        const auto r = std::from_chars(time.data(), time.data() + time.size(), t);
+        if (r.ec != std::errc() || r.ptr != time.data() + time.size())
         {
-            const fs::path t = caseDir / time / "polyMesh" / name;
+            fatalError(msg() << "'" << time << "' is not a time (of " << caseDir.string() << ").", fn);
+        }
+        for (const std::string& name : timeDirectories(caseDir))
+        {
+            scalar tn = 0;
+            std::from_chars(name.data(), name.data() + name.size(), tn);
+            if (tn <= t * (1 + 1e-12) + 1e-300) times.emplace_back(tn, name);
+        }
+    }
+    const auto where = [&](const char* name) {
+        for (auto it = times.rbegin(); it != times.rend(); ++it)
+        {
+            const fs::path t = caseDir / it->second / "polyMesh" / name;
             fs::path gz = t;
             gz += ".gz";
             if (fs::is_regular_file(t, ec) || fs::is_regular_file(gz, ec)) return t;

@@ -17,8 +17,10 @@ Description
     writeCompression on). The header and the boundary file go through the
     project's dictionary reader; the big lists through a dedicated reader.
 
-    Per file, a time directory's polyMesh ("<case>/<time>/polyMesh/points", as a
-    moving-mesh case writes) is used when present, else constant/polyMesh.
+    For a time, each file comes from the latest time directory not after it
+    whose polyMesh holds it ("<case>/0.5/polyMesh/points", as a moving-mesh or
+    snappyHexMesh case writes), else from constant/polyMesh (OpenFOAM's
+    findInstance).
 
     Derived as OpenFOAM's primitiveMesh does (so values agree with
     postProcess -func writeCellCentres / writeCellVolumes):
@@ -113,8 +115,8 @@ std::vector<scalar> readVolScalarField(const std::filesystem::path& caseDir,
 class polyMesh
 {
 public:
-    //- Read from '<caseDir>/constant/polyMesh', or per file from
-    //  '<caseDir>/<time>/polyMesh' when that is present
+    //- Read from '<caseDir>/constant/polyMesh', or, for a time, per file from
+    //  the latest '<caseDir>/<t>/polyMesh' with t <= time that holds it
     explicit polyMesh(const std::filesystem::path& caseDir, const std::string& time = "");
 
     label nPoints() const { return label(points_.size()); }
