@@ -5,6 +5,8 @@ Meshes are made here by OpenFOAM v1912's blockMesh from tests/data/meshes/skewed
   - skewed:  the parallelepiped block (planar faces, no right angle), finer;
   - twisted: one vertex moved, so the faces are not planar;
   - poly:    polyDualMesh of the twisted block: general polyhedra;
+  - snappy:  snappyHexMesh's cube minus a ball (tests/data/meshes/snappyBall): split hexahedra,
+             prisms, polyhedra, snapped non-planar faces;
 each written ascii, binary (faceCompactList) and compressed ascii (v1912 will not compress
 binary; the unit test covers a gzip'd binary mesh). Checked: every form gives the same cells;
 VTK's reader keeps OpenFOAM's cell order (each VTK cell's point average is located in that
@@ -35,6 +37,8 @@ vtk = pytest.importorskip("vtk")
 pytestmark = pytest.mark.skipif(shutil.which("blockMesh") is None, reason="OpenFOAM blockMesh not available")
 
 DATA = ROOT / "tests" / "data" / "meshes" / "skewedBlock"
+SNAPPY = ROOT / "tests" / "data" / "meshes" / "snappyBall"
+KINDS = ["skewed", "twisted", "poly", "snappy"]
 FORMS = {"ascii": ("ascii", "off"), "binary": ("binary", "off"), "asciiGz": ("ascii", "on")}
 
 
@@ -58,9 +62,14 @@ def make_case(root: Path, kind: str, form: str) -> Path:
     if kind == "poly":
         text = text.replace("(12 9 6)", "(6 5 4)")
     bm.write_text(text)
+    if kind == "snappy":
+        for name in ("blockMeshDict", "snappyHexMeshDict"):
+            shutil.copy(SNAPPY / "system" / name, case / "system" / name)
     foam("blockMesh", case)
     if kind == "poly":
         foam("polyDualMesh", case, "80", "-overwrite")
+    if kind == "snappy":
+        foam("snappyHexMesh", case, "-overwrite")
     (case / "case.foam").touch()
     return case
 
@@ -68,7 +77,7 @@ def make_case(root: Path, kind: str, form: str) -> Path:
 @pytest.fixture(scope="module")
 def cases(tmp_path_factory):
     root = tmp_path_factory.mktemp("foamMesh")
-    return {(k, f): make_case(root, k, f) for k in ("skewed", "twisted", "poly") for f in FORMS}
+    return {(k, f): make_case(root, k, f) for k in KINDS for f in FORMS}
 
 
 def locate(case: Path, pts: np.ndarray) -> np.ndarray:
@@ -109,7 +118,7 @@ def random_points(mesh, n: int = 3000, seed: int = 3) -> np.ndarray:
     return np.random.default_rng(seed).uniform(lo - pad, hi + pad, size=(n, 3))
 
 
-@pytest.mark.parametrize("kind", ["skewed", "twisted", "poly"])
+@pytest.mark.parametrize("kind", KINDS)
 def test_against_vtk(cases, kind):
     mesh = vtk_mesh(cases[kind, "ascii"])
     info = expect_ok(run_app("sphLocatePoints", cases[kind, "ascii"], "-info")).out
@@ -129,7 +138,7 @@ def test_against_vtk(cases, kind):
     pts = random_points(mesh)
     ours = {form: locate(cases[kind, form], pts) for form in FORMS}
     assert (ours["binary"] == ours["ascii"]).all() and (ours["asciiGz"] == ours["ascii"]).all()
-    theirs = vtk_locate(mesh, pts, tets=kind == "poly")
+    theirs = vtk_locate(mesh, pts, tets=kind in ("poly", "snappy"))
     differ = np.flatnonzero(ours["ascii"] != theirs)
     inside = (ours["ascii"] >= 0).sum()
     assert inside > 0.2 * len(pts)
@@ -297,7 +306,7 @@ def test_one_cell_binary(tmp_path):
     assert "nCells 1\n" in out and "nInternalFaces 0\n" in out and "volume 0.39999999999999" in out
 
 
-@pytest.mark.parametrize("kind", ["skewed", "twisted", "poly"])
+@pytest.mark.parametrize("kind", KINDS)
 def test_geometry_against_openfoam(cases, tmp_path, kind):
     """Cell centres and volumes against postProcess -func writeCellCentres / writeCellVolumes
     (17 digits), on non-planar faces and polyhedra too."""
@@ -319,3 +328,19 @@ def test_geometry_against_openfoam(cases, tmp_path, kind):
     assert ours.shape == (len(ofV), 4)
     assert np.abs(ours[:, :3] - ofC).max() < 1e-14           # round-off: 7e-16 seen
     assert np.abs(ours[:, 3] - ofV).max() < 1e-13 * ofV.max()   # 2e-15 seen
+
+
+def test_snappy_time_directories(cases, tmp_path):
+    """snappyHexMesh without -overwrite writes its meshes to time directories 1 and 2: -time 2
+    (or any later time) reads the same mesh as -overwrite put in constant; no time, the block."""
+    case = tmp_path / "snappy"
+    shutil.copytree(SNAPPY / "system", case / "system")
+    for name in ("controlDict", "fvSchemes", "fvSolution"):
+        shutil.copy(DATA / "system" / name, case / "system" / name)
+    foam("blockMesh", case)
+    foam("snappyHexMesh", case)
+    assert (case / "2" / "polyMesh" / "faces").is_file()
+    overwritten = expect_ok(run_app("sphLocatePoints", cases["snappy", "binary"], "-cells")).out
+    for time in ("2", "7.5"):
+        assert expect_ok(run_app("sphLocatePoints", case, "-time", time, "-cells")).out == overwritten
+    assert "nCells 512\n" in expect_ok(run_app("sphLocatePoints", case, "-info")).out
