@@ -43,7 +43,7 @@ FORMS = {"ascii": ("ascii", "off"), "binary": ("binary", "off"), "asciiGz": ("as
 
 
 def foam(tool: str, case: Path, *args) -> None:
-    proc = subprocess.run([tool, "-case", str(case), *args], capture_output=True, text=True, env=env(),
+    proc = subprocess.run([tool, "-case", str(case), *args], capture_output=True, text=True, env=env(), cwd=case,
                           timeout=120)
     assert proc.returncode == 0 and "FOAM FATAL" not in proc.stdout + proc.stderr, proc.stdout[-2000:]
 
