@@ -344,3 +344,52 @@ def test_snappy_time_directories(cases, tmp_path):
     for time in ("2", "7.5"):
         assert expect_ok(run_app("sphLocatePoints", case, "-time", time, "-cells")).out == overwritten
     assert "nCells 512\n" in expect_ok(run_app("sphLocatePoints", case, "-info")).out
+
+
+@pytest.mark.parametrize("form", sorted(FORMS))
+def test_interfoam_time_directories(tmp_path, form):
+    """The time directories interFoam writes (tutorials/damBreak/interFoam on a 20x10 mesh, a few
+    steps): every written alpha.water at random points: the cells VTK's, the values foamlib's."""
+    FoamFieldFile = pytest.importorskip("foamlib").FoamFieldFile
+    case = tmp_path / "interFoam"
+    shutil.copytree(ROOT / "tutorials" / "damBreak" / "interFoam", case,
+                    ignore=lambda d, names: [n for n in names if re.fullmatch(r"[0-9.e+-]+", n)
+                                             or n.startswith("log.") or n == "postProcessing"])
+    shutil.copytree(case / "0.orig", case / "0")
+    (case / "system" / "blockMeshDict.quick").write_text("nx 20; ny 10;\n")
+    fmt, compression = FORMS[form]
+    cd = case / "system" / "controlDict"
+    text = re.sub(r"writeFormat \s*\w+", f"writeFormat {fmt}", cd.read_text())
+    text = re.sub(r"writeCompression \s*\w+", f"writeCompression {compression}", text)
+    text = re.sub(r"endTime \s*[^;]+;", "endTime 0.006;", text)
+    cd.write_text(re.sub(r"writeInterval \s*[^;]+;", "writeInterval 0.002;", text))
+    for tool in ("blockMesh", "setFields", "interFoam"):
+        foam(tool, case)
+    (case / "case.foam").touch()
+    times = [p.name for p in case.iterdir() if re.fullmatch(r"[0-9.e-]+", p.name)]
+    assert len(times) >= 3, times
+    gz = ".gz" if form == "asciiGz" else ""
+    assert all((case / t / f"alpha.water{gz}").is_file() for t in times)
+
+    reader = pv.OpenFOAMReader(str(case / "case.foam"))
+    reader.disable_all_patch_arrays()
+    reader.enable_patch_array("internalMesh")
+    pts = None
+    for t in sorted(times, key=float):
+        reader.set_active_time_value(float(t))
+        mesh = reader.read()["internalMesh"]
+        if pts is None:
+            pts = random_points(mesh, 300, seed=11)
+            pts[:, 2] = mesh.center[2]           # the 2D mesh is one cell thick
+            cells = vtk_locate(mesh, pts)
+            np.savetxt(tmp_path / "p.txt", pts, fmt="%.17g")
+        out = expect_ok(run_app("sphLocatePoints", case, "-points", tmp_path / "p.txt",
+                                "-field", "alpha.water", "-time", t)).out
+        table = np.array([line.split() for line in out.splitlines()], dtype=float)
+        assert (table[:, 0].astype(int) == cells).all()
+        # VTK's values are float32: the doubles through foamlib, VTK's to float precision
+        vtk_alpha = np.asarray(mesh.cell_data["alpha.water"])
+        alpha = np.broadcast_to(FoamFieldFile(case / t / f"alpha.water{gz}").internal_field, (mesh.n_cells,))
+        inside = cells >= 0
+        assert np.array_equal(table[inside, 1], alpha[cells[inside]]), t
+        assert np.allclose(table[inside, 1], vtk_alpha[cells[inside]], rtol=1e-6, atol=1e-37), t
