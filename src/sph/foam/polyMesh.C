@@ -67,8 +67,10 @@ std::string readWhole(const fs::path& file)
         if (n < 0)
         {
             int code = 0;
-            const std::string why = gzerror(gz, &code);
+            std::string why = gzerror(gz, &code);
             gzclose(gz);
+            // zlib's text starts with the path, already in the message
+            if (why.rfind(file.string() + ": ", 0) == 0) why.erase(0, file.string().size() + 2);
             fatalError(msg() << "Cannot read " << file.string() << ": " << why
                        << ". The file is damaged: write the mesh again.", fn);
         }
@@ -687,6 +689,8 @@ polyMesh::polyMesh(const fs::path& caseDir, const std::string& time)
             {
                 fatalIOError(msg() << "Patch " << name << " starts at face " << pp.startFace
                              << " with " << pp.nFaces << " faces; it must start at face " << start
+                             << (boundary_.empty() ? std::string(", after the internal faces")
+                                 : ", where patch " + boundary_.back().name + " ends")
                              << " (the patches follow the " << nInternalFaces()
                              << " internal faces in order, without gaps).",
                              pp.dict.location("startFace"), pp.dict.scopedKey("startFace"), {}, fn);
