@@ -228,6 +228,17 @@ def test_intact_restart_still_runs(base, tmp_path):
     assert f"Starting from time {START} " in out and (case / "0.003" / "particles.hdf").is_file()
 
 
+def test_restart_after_raising_time_precision(base, tmp_path):
+    """A time written at 6 digits ("0.002" for 0.0020000347) still matches its directory once
+    timePrecision is raised: the check accepts the name at any number of digits."""
+    case = clone(base, tmp_path)
+    with h5py.File(case / START / "particles.hdf", "r+") as f:
+        f["sph4foam"].attrs["time"] = 0.0020000347
+    write(case, "system/controlDict.quick", "endTime 0.003; writeInterval 0.001; timePrecision 8;\n")
+    out = expect_ok(run_app("sphFoam", case)).out
+    assert f"Starting from time {START} " in out
+
+
 def decompose(case):
     write(case, "system/decomposeParDict", "FoamFile { version 2.0; format ascii; class dictionary; "
           "object decomposeParDict; }\nnumberOfSubdomains 2;\nmethod rcb;\n")
@@ -329,7 +340,9 @@ def test_fill_progress_and_few_particles(base, tmp_path):
     expect_fatal(res, "wall tank received no particles", "walls.tank")
 
 
-@pytest.mark.parametrize("fault", ["rho-nan", "kind-unknown"])
+# "dx-attribute" and "time-attribute": a header check on one rank's own file (each rank
+# reads its processor file), which every rank must still stop on (a hang before)
+@pytest.mark.parametrize("fault", ["rho-nan", "kind-unknown", "dx-attribute", "time-attribute"])
 def test_corrupted_processor_file(base, tmp_path, fault):
     """A decomposed case (sphDecomposePar): the message names the processor file that is bad."""
     corrupt, words = FILE_FAULTS[fault]
@@ -340,7 +353,7 @@ def test_corrupted_processor_file(base, tmp_path, fault):
         row, pid = fluid_row(f)
         corrupt(f, row)
     before = snapshot(case.parent)
-    res = run_parallel_app("sphFoam", case, 2)
+    res = run_parallel_app("sphFoam", case, 2, timeout=120)
     expect_fatal(res, f"processor1/{START}/particles.hdf", *[w.format(id=pid) for w in words])
     assert res.out.count("FOAM FATAL") == 1, res.tail()
     assert_unchanged(case.parent, before)

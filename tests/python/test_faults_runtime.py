@@ -145,3 +145,20 @@ def test_per_phase_speeds_are_logged(tmp_path):
         k = words.index(phase)
         speed, mach = float(words[k + 1]), float(words[k + 3].rstrip(")"))
         assert 0 <= speed < 20 and 0 <= mach < 1, lines[-1]
+
+
+def test_users_hidden_files_survive_the_clean_up(case):
+    """The start removes interrupted writes (.<time>.tmp<pid>) and restores replaced times
+    (.<time>.old<pid>), and touches nothing else: a user's .tmpdata/ or .results.old/ stays."""
+    run("sphSetParticles", case)
+    mine = [case / ".tmpdata", case / ".results.old", case / ".0.05.tmpfiles"]
+    for d in mine:
+        d.mkdir()
+        (d / "notes.txt").write_text("mine\n")
+    interrupted = case / ".0.02.tmp4242"
+    interrupted.mkdir()
+    (interrupted / "particles.hdf").write_bytes(b"half")
+    before = {str(d): (d / "notes.txt").read_text() for d in mine}
+    expect_ok(run_app("sphFoam", case))
+    assert not interrupted.exists()
+    assert {str(d): (d / "notes.txt").read_text() for d in mine} == before

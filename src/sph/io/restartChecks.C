@@ -22,12 +22,13 @@ std::string listText(const std::vector<std::string>& names)
     return s + ")";
 }
 
-//- Does the file's time give the directory name (at timePrecision or more digits)?
-bool timeMatchesName(scalar t, const std::string& name, int precision)
+//- Does the file's time give the directory name (at any number of digits: the
+//  timePrecision of the run that wrote it may differ from today's)?
+bool timeMatchesName(scalar t, const std::string& name)
 {
     const scalar tName = std::strtod(name.c_str(), nullptr);
     if (std::abs(t - tName) <= 1e-12*std::max(1.0, std::abs(tName))) return true;
-    for (int p = std::max(precision, 1); p <= 17; ++p)
+    for (int p = 1; p <= 17; ++p)     // also when timePrecision was raised since the write
         if (runTime::timeName(t, p) == name) return true;
     return false;
 }
@@ -108,8 +109,12 @@ void checkAll(const fs::path& caseDir, const fs::path& file, const std::string& 
     const std::string f = file.string();
     const std::string redo = "run sphSetParticles again (a new start), or restart from another written time";
 
-    // ---- the file's attributes against the case's dictionaries (alike on every rank)
+    // ---- the file's attributes against the case's dictionaries: alike on every rank
+    //      for a whole file, each rank's own for processor files, so in parallel the
+    //      first rank's complaint is shared and every rank stops with it
     const dictionary setup = dictionary::read(caseDir / "system" / "sphSetParticlesDict");
+    auto attributes = [&]
+    {
     if (meta.dimension != model.dim)
         fatalIOError(msg() << "Particle file " << f << " is " << meta.dimension << "D (attribute /sph4foam/dimension) "
                      << "but system/sphSetParticlesDict has dimension " << model.dim << ": run sphSetParticles "
@@ -134,13 +139,23 @@ void checkAll(const fs::path& caseDir, const fs::path& file, const std::string& 
                      props.location("phases"), props.scopedKey("phases"), {}, "checkStartState");
     }
     const int precision = rt.controlDict().getOrDefault<int>("timePrecision", 6);
-    if (!timeMatchesName(meta.time, timeName, precision))
+    if (!timeMatchesName(meta.time, timeName))
         fatalError(msg() << "Particle file " << f << " holds time " << runTime::timeName(meta.time, 17)
                    << " (attribute /sph4foam/time) but its directory is time " << timeName << ": the run would "
                    "start from " << runTime::timeName(meta.time, 17) << " and overwrite the times after it. "
                    "The file was copied or the directory renamed: rename the directory to "
                    << runTime::timeName(meta.time, precision) << ", or start from another time (startFrom, "
                    "startTime in system/controlDict)", "checkStartState");
+    };
+    if (!Pstream::parRun()) attributes();
+    else
+    {
+        std::string mine;
+        try { attributes(); }
+        catch (const FatalError& e) { mine = e.message() + (e.entry().empty() ? "" : " (entry " + e.entry() + ")"); }
+        const std::string first = Pstream::firstError(mine);
+        if (!first.empty()) fatalError(first, "checkStartState");
+    }
 
     // ---- every particle (this rank's rows; reduced over the ranks)
     const int nPhases = int(meta.phases.size()), nPatches = int(meta.patches.size());

@@ -333,20 +333,43 @@ int removeIncompleteWrites(const fs::path& caseDir)
     std::error_code ec;
     std::vector<fs::path> entries;
     for (const auto& e : fs::directory_iterator(caseDir)) entries.push_back(e.path());
+    // only names of exactly that form are touched (a user's .tmpdata/ or
+    // .results.old/ stays): the part before the marker a time (or an index's
+    // name for .tmp), the part after it a pid
+    auto split = [](const std::string& name, const char* marker, std::string& base)
+    {
+        if (name.size() < 2 || name[0] != '.') return false;
+        const auto pos = name.rfind(marker);
+        if (pos == std::string::npos || pos < 2) return false;
+        const std::string pid = name.substr(pos + 4);
+        if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) return false;
+        base = name.substr(1, pos - 1);
+        return true;
+    };
+    auto isTime = [](const std::string& s)
+    {
+        char* end = nullptr;
+        std::strtod(s.c_str(), &end);
+        return !s.empty() && end == s.c_str() + s.size();
+    };
+    auto isIndex = [](const std::string& s)
+    {
+        auto ends = [&](const std::string& suffix)
+        { return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0; };
+        return ends(".series") || ends(".pvd");
+    };
     for (const auto& path : entries)
     {
         const std::string name = path.filename().string();
-        if (name.size() < 2 || name[0] != '.') continue;
-        const auto posOld = name.rfind(".old");
-        const auto posTmp = name.rfind(".tmp");
-        if (posOld != std::string::npos && posOld > 0 && fs::is_directory(path))
+        std::string base;
+        if (split(name, ".old", base) && isTime(base) && fs::is_directory(path))
         {
-            const fs::path target = caseDir / name.substr(1, posOld - 1);
+            const fs::path target = caseDir / base;
             if (!fs::exists(target)) fs::rename(path, target, ec);
             else fs::remove_all(path, ec);
             n += !ec;
         }
-        else if (posTmp != std::string::npos)
+        else if (split(name, ".tmp", base) && (isTime(base) || isIndex(base)))
         {
             fs::remove_all(path, ec);
             n += !ec;

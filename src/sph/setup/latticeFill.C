@@ -101,11 +101,19 @@ double availableMemory(std::string& source)
         if (v >= 0 && v < avail) { avail = v; source = what; }
     };
     consider(readNumber("/proc/meminfo", "MemAvailable:"), "MemAvailable of /proc/meminfo");
+    // the cgroup's usage counts the page cache, which the kernel reclaims: its
+    // working set is the usage less the inactive file pages (what docker stats shows)
     const double cgMax = readNumber("/sys/fs/cgroup/memory.max");
-    if (cgMax >= 0) consider(cgMax - std::max(readNumber("/sys/fs/cgroup/memory.current"), 0.0), "cgroup memory.max");
+    if (cgMax >= 0)
+        consider(cgMax - std::max(readNumber("/sys/fs/cgroup/memory.current")
+                                  - std::max(readNumber("/sys/fs/cgroup/memory.stat", "inactive_file "), 0.0), 0.0),
+                 "cgroup memory.max");
     const double cg1 = readNumber("/sys/fs/cgroup/memory/memory.limit_in_bytes");
     if (cg1 >= 0 && cg1 < 1e18)
-        consider(cg1 - std::max(readNumber("/sys/fs/cgroup/memory/memory.usage_in_bytes"), 0.0), "cgroup memory limit");
+        consider(cg1 - std::max(readNumber("/sys/fs/cgroup/memory/memory.usage_in_bytes")
+                                - std::max(readNumber("/sys/fs/cgroup/memory/memory.stat", "total_inactive_file "), 0.0),
+                                0.0),
+                 "cgroup memory limit");
     rlimit as{};
     if (getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY)
         consider(double(as.rlim_cur) - std::max(readNumber("/proc/self/status", "VmSize:"), 0.0),
@@ -439,9 +447,16 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
             warning(os, msg() << "fluid region " << fd.scopedKey(fluids[reg].name) << " has only " << n
                     << " particles (dx " << dx << "): it is not resolved; give a smaller dx");
     }
-    // a declared wall that got no particle leaves its fluid unbounded (a leak)
+    // a declared wall that got no particle: a leak when no wall got any (the fluid is
+    // unbounded); beside other walls it may lie inside an earlier wall's shell, which
+    // takes the points first, so there it is a warning
+    label nWallParticles = 0;
+    for (std::size_t w = 0; w < walls.size(); ++w) nWallParticles += countWall[int(w)];
     for (std::size_t w = 0; w < walls.size(); ++w)
-        if (countWall[int(w)] == 0)
+        if (countWall[int(w)] == 0 && nWallParticles > 0)
+            warning(os, "wall " + walls[w].patch->name + " received no particles: its shell lies outside the "
+                    "domain or inside an earlier wall's");
+        else if (countWall[int(w)] == 0)
         {
             const dictionary& wd = setup.subDict("walls");
             fatalIOError("wall " + walls[w].patch->name + " received no particles: no lattice point (dx "

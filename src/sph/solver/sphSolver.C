@@ -1148,7 +1148,18 @@ void sphSolver::computeStatistics()
     {
         if (P_.kind[i] == wallKind) { ++nW; continue; }
         if (P_.kind[i] == inletKind) { ++nIn; continue; }
-        if (P_.kind[i] == outletKind) { ++nOut; continue; }
+        if (P_.kind[i] == outletKind)
+        {
+            // an outlet buffer particle moves freely: a non-finite one is a blow-up too
+            ++nOut;
+            if (!std::isfinite(P_.x[i] + P_.y[i] + P_.z[i] + P_.ux[i] + P_.uy[i] + P_.uz[i]))
+            {
+                ++nBad;
+                #pragma omp critical(sphFirstNonFinite)
+                firstBad = firstBad < 0 ? P_.id[i] : std::min<long long>(firstBad, P_.id[i]);
+            }
+            continue;
+        }
         if (P_.kind[i] != fluidKind) continue;
         ++nF;
         const scalar u2 = P_.ux[i]*P_.ux[i] + P_.uy[i]*P_.uy[i] + P_.uz[i]*P_.uz[i];
