@@ -11,8 +11,6 @@ centres and volumes), building the locator and locating N random points of the b
 from __future__ import annotations
 
 import argparse
-import re
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -20,9 +18,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from sphcase import ROOT, app, env  # noqa: E402
-
-FORMS = {"ascii": ("ascii", "off"), "binary": ("binary", "off"), "asciiGz": ("ascii", "on")}
+from sphcase import app, env, skewed_block_case  # noqa: E402
 
 
 def main() -> None:
@@ -35,14 +31,7 @@ def main() -> None:
     n = a.cells
     with tempfile.TemporaryDirectory() as tmp:
         for form in a.forms.split(","):
-            case = Path(tmp) / form
-            shutil.copytree(ROOT / "tests/data/meshes/skewedBlock/system", case / "system")
-            fmt, comp = FORMS[form]
-            cd = case / "system" / "controlDict"
-            cd.write_text(re.sub(r"writeCompression \w+", f"writeCompression {comp}",
-                                 re.sub(r"writeFormat \s*\w+", f"writeFormat {fmt}", cd.read_text())))
-            bm = case / "system" / "blockMeshDict"
-            bm.write_text(bm.read_text().replace("(4 3 2)", f"({n} {n} {n})"))
+            case = skewed_block_case(Path(tmp) / form, form, f"({n} {n} {n})")
             t0 = time.time()
             subprocess.run(["blockMesh", "-case", str(case)], env=env(), check=True, capture_output=True)
             tb = time.time() - t0

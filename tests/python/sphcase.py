@@ -87,3 +87,26 @@ def run_parallel(name: str, case: Path, np: int, *args, threads: int = 1, check:
            str(app(name)), "-parallel", "-case", str(case), *args]
     proc = subprocess.run(cmd, capture_output=True, text=True, env=e, timeout=timeout)
     return _logged(proc, name, case, f"{name} -parallel -np {np}", check)
+
+
+MESH_FORMS = {"ascii": ("ascii", "off"), "binary": ("binary", "off"), "asciiGz": ("ascii", "on")}
+
+
+def set_write_format(case: Path, form: str) -> None:
+    """An OpenFOAM case's system/controlDict set to write in `form` (MESH_FORMS: writeFormat
+    and writeCompression)."""
+    import re
+    fmt, compression = MESH_FORMS[form]
+    cd = case / "system" / "controlDict"
+    cd.write_text(re.sub(r"writeCompression \s*\w+", f"writeCompression {compression}",
+                         re.sub(r"writeFormat \s*\w+", f"writeFormat {fmt}", cd.read_text())))
+
+
+def skewed_block_case(case: Path, form: str, cells: str = "(4 3 2)") -> Path:
+    """A copy of tests/data/meshes/skewedBlock/system writing the mesh in `form`, its
+    blockMeshDict with `cells`."""
+    shutil.copytree(ROOT / "tests" / "data" / "meshes" / "skewedBlock" / "system", case / "system")
+    set_write_format(case, form)
+    bm = case / "system" / "blockMeshDict"
+    bm.write_text(bm.read_text().replace("(4 3 2)", cells))
+    return case

@@ -29,7 +29,7 @@ import numpy as np
 import pytest
 
 from faults import assert_unchanged, expect_fatal, expect_ok, run_app, snapshot
-from sphcase import ROOT, env
+from sphcase import MESH_FORMS, ROOT, env, set_write_format, skewed_block_case
 
 pv = pytest.importorskip("pyvista")
 vtk = pytest.importorskip("vtk")
@@ -39,7 +39,7 @@ pytestmark = pytest.mark.skipif(shutil.which("blockMesh") is None, reason="OpenF
 DATA = ROOT / "tests" / "data" / "meshes" / "skewedBlock"
 SNAPPY = ROOT / "tests" / "data" / "meshes" / "snappyBall"
 KINDS = ["skewed", "twisted", "poly", "snappy"]
-FORMS = {"ascii": ("ascii", "off"), "binary": ("binary", "off"), "asciiGz": ("ascii", "on")}
+FORMS = MESH_FORMS
 
 
 def foam(tool: str, case: Path, *args) -> None:
@@ -49,14 +49,9 @@ def foam(tool: str, case: Path, *args) -> None:
 
 
 def make_case(root: Path, kind: str, form: str) -> Path:
-    case = root / f"{kind}-{form}"
-    shutil.copytree(DATA / "system", case / "system")
-    fmt, compression = FORMS[form]
-    cd = case / "system" / "controlDict"
-    cd.write_text(re.sub(r"writeCompression \w+", f"writeCompression {compression}",
-                         re.sub(r"writeFormat \s*\w+", f"writeFormat {fmt}", cd.read_text())))
+    case = skewed_block_case(root / f"{kind}-{form}", form, "(12 9 6)")
     bm = case / "system" / "blockMeshDict"
-    text = bm.read_text().replace("(4 3 2)", "(12 9 6)")
+    text = bm.read_text()
     if kind != "skewed":
         text = text.replace("(1.4 1.0 0.5)", "(1.6 1.2 0.7)")
     if kind == "poly":
@@ -357,11 +352,9 @@ def test_interfoam_time_directories(tmp_path, form):
                                              or n.startswith("log.") or n == "postProcessing"])
     shutil.copytree(case / "0.orig", case / "0")
     (case / "system" / "blockMeshDict.quick").write_text("nx 20; ny 10;\n")
-    fmt, compression = FORMS[form]
+    set_write_format(case, form)
     cd = case / "system" / "controlDict"
-    text = re.sub(r"writeFormat \s*\w+", f"writeFormat {fmt}", cd.read_text())
-    text = re.sub(r"writeCompression \s*\w+", f"writeCompression {compression}", text)
-    text = re.sub(r"endTime \s*[^;]+;", "endTime 0.006;", text)
+    text = re.sub(r"endTime \s*[^;]+;", "endTime 0.006;", cd.read_text())
     cd.write_text(re.sub(r"writeInterval \s*[^;]+;", "writeInterval 0.002;", text))
     for tool in ("blockMesh", "setFields", "interFoam"):
         foam(tool, case)
