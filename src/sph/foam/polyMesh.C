@@ -8,6 +8,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <type_traits>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -317,14 +318,18 @@ void foamFile::checkClass(const std::vector<word>& classes) const
 
 // * * * * * * * * * * * * * * * * lists * * * * * * * * * * * * * * * * * //
 
-std::vector<label> readLabelList(const foamFile& f, std::size_t& pos, const std::string& what)
+//- A list of labels or scalars: uniform N{v}, empty, binary or ASCII N(...)
+template<class T>
+std::vector<T> readPrimitiveList(const foamFile& f, std::size_t& pos, const std::string& what)
 {
+    constexpr bool isLabel = std::is_same_v<T, label>;
+    const auto parse = [&] { if constexpr (isLabel) return parseLabel(f, pos, what); else return parseScalar(f, pos, what); };
     label n = 0;
     const char open = listStart(f, pos, what, n);
-    std::vector<label> v;
+    std::vector<T> v;
     if (open == '{')
     {
-        v.assign(std::size_t(n), parseLabel(f, pos, what));
+        v.assign(std::size_t(n), parse());
         expectChar(f, pos, '}', what);
         return v;
     }
@@ -332,35 +337,22 @@ std::vector<label> readLabelList(const foamFile& f, std::size_t& pos, const std:
     v.resize(std::size_t(n));
     if (f.format == "binary")
     {
-        readBinary(f, pos, what, v.size(), f.labelBytes, true, v.data());
+        readBinary(f, pos, what, v.size(), isLabel ? f.labelBytes : f.scalarBytes, isLabel, v.data());
         return v;
     }
-    for (label& x : v) x = parseLabel(f, pos, what);
+    for (T& x : v) x = parse();
     expectChar(f, pos, ')', what);
     return v;
 }
 
+std::vector<label> readLabelList(const foamFile& f, std::size_t& pos, const std::string& what)
+{
+    return readPrimitiveList<label>(f, pos, what);
+}
+
 std::vector<scalar> readScalarList(const foamFile& f, std::size_t& pos, const std::string& what)
 {
-    label n = 0;
-    const char open = listStart(f, pos, what, n);
-    std::vector<scalar> v;
-    if (open == '{')
-    {
-        v.assign(std::size_t(n), parseScalar(f, pos, what));
-        expectChar(f, pos, '}', what);
-        return v;
-    }
-    if (open == '\0') return v;
-    v.resize(std::size_t(n));
-    if (f.format == "binary")
-    {
-        readBinary(f, pos, what, v.size(), f.scalarBytes, false, v.data());
-        return v;
-    }
-    for (scalar& x : v) x = parseScalar(f, pos, what);
-    expectChar(f, pos, ')', what);
-    return v;
+    return readPrimitiveList<scalar>(f, pos, what);
 }
 
 std::vector<Vec3> readVectorList(const foamFile& f, std::size_t& pos, const std::string& what)
