@@ -1140,10 +1140,10 @@ void sphSolver::computeStatistics()
 {
     const std::size_t n = P_.nOwned;
     label nF = 0, nW = 0, nBad = 0, nIn = 0, nOut = 0;
-    long long firstBad = -1;
+    long long firstBad = std::numeric_limits<long long>::max();     // the lowest id of a bad state
     scalar maxU2 = 0, maxA2 = 0, ke = 0, minR = 1e300, maxR = -1e300, maxMa = 0;
     #pragma omp parallel for reduction(+ : nF, nW, ke, nBad, nIn, nOut) reduction(max : maxU2, maxA2, maxR, maxMa) \
-        reduction(min : minR)
+        reduction(min : minR, firstBad)
     for (std::size_t i = 0; i < n; ++i)
     {
         if (P_.kind[i] == wallKind) { ++nW; continue; }
@@ -1155,8 +1155,7 @@ void sphSolver::computeStatistics()
             if (!std::isfinite(P_.x[i] + P_.y[i] + P_.z[i] + P_.ux[i] + P_.uy[i] + P_.uz[i]))
             {
                 ++nBad;
-                #pragma omp critical(sphFirstNonFinite)
-                firstBad = firstBad < 0 ? P_.id[i] : std::min<long long>(firstBad, P_.id[i]);
+                firstBad = std::min<long long>(firstBad, P_.id[i]);
             }
             continue;
         }
@@ -1168,8 +1167,7 @@ void sphSolver::computeStatistics()
         if (!std::isfinite(u2 + a2 + rr + P_.m[i] + P_.x[i] + P_.y[i] + P_.z[i]) || !(rr > 0) || !(P_.m[i] > 0))
         {
             ++nBad;
-            #pragma omp critical(sphFirstNonFinite)
-            firstBad = firstBad < 0 ? P_.id[i] : std::min<long long>(firstBad, P_.id[i]);
+            firstBad = std::min<long long>(firstBad, P_.id[i]);
             continue;
         }
         maxU2 = std::max(maxU2, u2);
@@ -1198,7 +1196,7 @@ void sphSolver::computeStatistics()
     // logged figure) in MPI's order
     Pstream::reduceSum(cnt);
     ext[0] = maxU2; ext[1] = maxA2; ext[2] = maxR; ext[3] = maxMa; ext[4] = -minR;
-    ext[5] = firstBad < 0 ? -1e300 : -double(firstBad);     // the lowest id, as a max
+    ext[5] = nBad ? -double(firstBad) : -1e300;     // the lowest id, as a max
     Pstream::reduceMax(ext);
     stats_.maxUOfPhase.assign(nPh, 0);
     for (std::size_t k = 0; k < nPh; ++k) stats_.maxUOfPhase[k] = std::sqrt(ext[6 + k]);
