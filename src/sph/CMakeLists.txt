@@ -20,6 +20,10 @@ add_library(sphModels SHARED
     setup/latticeFill.C
     functionObjects/functionObject.C
     functionObjects/openBoundaryFlux.C
+    functionObjects/postProcessOptions.C
+    functionObjects/probeFields.C
+    functionObjects/probes.C
+    functionObjects/volumeProbes.C
     parallel/decomposition.C
     parallel/timeSelection.C
     parallel/Pstream.C

@@ -18,11 +18,13 @@ Description
 #include "Pstream.H"
 #include "error.H"
 #include "functionObject.H"
+#include "postProcessOptions.H"
 #include "particleIO.H"
 #include "restartChecks.H"
 #include "runTime.H"
 #include "sphModel.H"
 #include "sphSolver.H"
+#include "timeSelection.H"
 
 #include <chrono>
 #include <cmath>
@@ -218,8 +220,9 @@ try
     static nullBuffer nullBuf;             // outlives main: cout is flushed at exit
     if (!Pstream::master()) std::cout.rdbuf(&nullBuf);
     argList args(argc, argv, "sphFoam", "Weakly-compressible multiphase SPH solver for liquid atomization");
-    args.addBoolOption("postProcess", "Execute function objects on the written times and exit");
+    addPostProcessOptions(args);
     args.parse();
+    checkPostProcessOptions(args);
     printBanner(std::cout, args);
     const auto clock0 = std::chrono::steady_clock::now();
     auto clockSeconds = [&]()
@@ -240,10 +243,11 @@ try
         if (Pstream::parRun()) ps = readParallelSetup(caseDir, model);
         model.report(std::cout);
 
-        functionObjectList functions(rt.controlDict());
+        functionObjectList functions = args.found("postProcess") ? postProcessFunctions(args, caseDir, rt.controlDict())
+                                                                 : functionObjectList(rt.controlDict());
         if (args.found("postProcess"))
         {
-            const auto times = listTimes(caseDir);
+            const auto times = selectTimes(args, listTimes(caseDir), timeDefault::all);
             std::cout << "postProcess: " << functions.size() << " function objects on " << times.size()
                       << " written times\n";
             bool first = true;
@@ -255,12 +259,14 @@ try
                 readParticleFile(file, P, meta);
                 matchNames(meta, P, model, file);
                 P.nOwned = P.size();
-                const runState state{caseDir, model, P, meta.time, meta.timeIndex, meta.boundaryState};
+                const runState state{caseDir, model, P, meta.time, meta.timeIndex, meta.boundaryState, true};
                 std::cout << "Time = " << name << "\n";
                 if (first) functions.start(state);
                 else functions.postProcessTime(state);
                 first = false;
             }
+            std::cout << "\n";
+            functions.reportTiming(std::cout);
             std::cout << "\nEnd\n\n";
             return 0;
         }
@@ -551,7 +557,9 @@ try
                   << omp_get_max_threads() << " threads)\n"
                   << "Wall check: " << s.nWallCrossingsTotal << " fluid particle-steps behind a wall surface, "
                   << s.nThroughWallLayerTotal << " past the first wall-particle layer; "
-                  << s.nEscapedTotal << " particles left the domain\n\n";
+                  << s.nEscapedTotal << " particles left the domain\n";
+        functions.reportTiming(std::cout);
+        std::cout << "\n";
         std::cout << "ExecutionTime = " << cpuSeconds() << " s  ClockTime = " << std::lround(clockSeconds())
                   << " s\n\nEnd\n\n";
     }
