@@ -37,8 +37,9 @@ def read_probe_file(path: Path):
     return a[:, 0], a[:, 1:]
 
 
-def cylinder_case(root: Path) -> Path:
-    """A 3D periodic box (L x L x LZ) with a liquid cylinder of radius R along z, in gas."""
+def cylinder_case(root: Path, dx: float = DX, lz: float = LZ) -> Path:
+    """A 3D periodic box (L x L x lz) with a liquid cylinder of radius R along z, in gas, on
+    a lattice of spacing dx."""
     case = root / "cylinder"
     for d in ("system", "constant"):
         (case / d).mkdir(parents=True)
@@ -55,8 +56,8 @@ def cylinder_case(root: Path) -> Path:
           "gas { rho0 1; nu 1e-5; c 10; gamma 1; pBack 0; }\nviscosity cleary;\n")
     # the lattice at (i + 1/2) dx: cell faces on multiples of dx
     write(case, "system/sphSetParticlesDict", HEADER.format("sphSetParticlesDict") +
-          f"dimension 3; dx {DX}; origin (0 0 0);\n"
-          f"domain {{ min (0 0 0); max ({L} {L} {LZ}); periodic (x y z); }}\n"
+          f"dimension 3; dx {dx}; origin (0 0 0);\n"
+          f"domain {{ min (0 0 0); max ({L} {L} {lz}); periodic (x y z); }}\n"
           "fluids {\n"
           f"  jet {{ phase liquid; geometry {{ type cylinder; point1 ({C} {C} -1); point2 ({C} {C} 1); "
           f"radius {R}; }} }}\n"
@@ -83,6 +84,7 @@ def cylinder(tmp_path_factory):
             core {{ type box; min (0.016 0.016 0); max (0.024 0.024 {LZ}); }}
             corner {{ type box; min (0 0 0); max (0.004 0.004 {LZ}); }}
             cut {{ type slice; point ({C} {C} 0.003); normal (0 0 1); thickness 0.002; }}
+            oblique {{ type slice; point ({C} {C} 0.003); normal (1 2 3); thickness 0.004; }}
         }}
     }}
     points
@@ -121,6 +123,26 @@ def test_ring_probe_reads_the_liquid_cylinder(cylinder):
     slab = (np.abs(x[:, 2] - 0.003) < 0.001) & liquid
     assert alpha[0, 3] == pytest.approx(vol[slab].sum()/(L*L*0.002), rel=1e-9)
     assert alpha[0, 3] == pytest.approx(math.pi*R**2/L**2, rel=0.03)
+
+
+def test_oblique_slice_volume(cylinder):
+    """A slab with normal (1 2 3) through the thin box (clipped by its faces z = 0 and LZ):
+    liquid and gas fill it, so their fractions add up to the particles' volume in it over
+    the slab's analytic volume, 1 to the lattice's count of the points between the planes
+    (measured below 1 %)."""
+    _, liquid = read_probe_file(cylinder / "postProcessing/rings/0/alpha.liquid")
+    _, gas = read_probe_file(cylinder / "postProcessing/rings/0/alpha.gas")
+    total = liquid[0, 4] + gas[0, 4]
+    print(f"oblique slice: alpha sum {total:.5f}")
+    assert total == pytest.approx(1, rel=0.01)
+    # its volume, by a Monte-Carlo estimate independent of the formula (0.3 % at 2e6 samples)
+    header = (cylinder / "postProcessing/rings/0/p.liquid").read_text().splitlines()[4]
+    volume = float(header.split()[-1])
+    rng = np.random.default_rng(1)
+    x = rng.random((2_000_000, 3))*[L, L, LZ]
+    n = np.array([1, 2, 3])/math.sqrt(14)
+    inside = np.abs((x - [C, C, 0.003]) @ n) < 0.002
+    assert volume == pytest.approx(inside.mean()*L*L*LZ, rel=0.01)
 
 
 def test_boxes_in_a_uniform_block_read_one_and_zero(cylinder):

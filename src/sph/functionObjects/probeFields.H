@@ -11,7 +11,10 @@ Description
         p               pressure of the mixture
         p.<phase>       pressure of one phase
     A particle's volume is m/rho (the written state, so that -postProcess
-    reproduces a run's rows).
+    reproduces a run's rows). In-run, on a written time, the pressure is that
+    of the written state; between written times it is the pressure of the
+    step's last evaluation (at its predicted state: the solver evaluates the
+    current state only to write it).
 
     Files, one per field, as OpenFOAM's probes write them (readers of
     OpenFOAM probe files read them):
@@ -67,9 +70,44 @@ public:
     groupedSums emptyCopy() const;
     void add(const groupedSums& o);
     void reduce();
+    //- fn(i, sums) for every i in [0, n) over the threads, each adding into its
+    //  own zero copy; the copies added back and the ranks reduced (exact in any split)
+    template<class Fn> void addOver(std::size_t n, Fn&& fn)
+    {
+        #pragma omp parallel
+        {
+            groupedSums mine = emptyCopy();
+            #pragma omp for schedule(static)
+            for (std::size_t i = 0; i < n; ++i) fn(i, mine);
+            #pragma omp critical
+            add(mine);
+        }
+        reduce();
+    }
 private:
     groupedSums() = default;
     std::vector<exactSums> groups_;
+};
+
+//- The sums of groupedSums laid out per column (point, region) k and phase j:
+//  slot k nPhases + j (a vector group: 3 slots from 3 (k nPhases + j))
+class phaseTotals
+{
+public:
+    phaseTotals(const groupedSums& s, std::size_t nPhases) : s_(s), nP_(nPhases) {}
+    //- Group g at column k of a phase (-1: the mixture, the phases' sums added in
+    //  phase order: as rank-independent as they are); c: a vector group's component
+    scalar operator()(std::size_t g, std::size_t k, int phase, int c = -1) const
+    {
+        auto one = [&](std::size_t j) { const std::size_t slot = k*nP_ + j; return s_[g].value(c < 0 ? slot : 3*slot + c); };
+        if (phase >= 0) return one(std::size_t(phase));
+        scalar t = 0;
+        for (std::size_t j = 0; j < nP_; ++j) t += one(j);
+        return t;
+    }
+private:
+    const groupedSums& s_;
+    std::size_t nP_;
 };
 
 //- A function object that samples fields at columns (points, regions) and

@@ -65,7 +65,8 @@ private:
 };
 
 //- Sum groups: kernel-weighted volume, volume x velocity (3 slots), volume x pressure;
-//  slot (point k, phase j) = k (1 + nPhases) + (j + 1), j = -1 the mixture
+//  slot (point k, phase j) = k nPhases + j (the mixture: the phases' sums added in
+//  phase order, as rank-independent as they are)
 enum group { gV = 0, gVu = 1, gVp = 2 };
 
 //- The sums at the points; maxV, maxVu, maxVp: this rank's largest |V|, |V u_i|, |V p|
@@ -75,38 +76,28 @@ groupedSums accumulate(const runState& s, const std::vector<Vec3>& pts, scalar m
     const boundKernel<K, D> kern(s.model.h);
     const pointGrid grid(pts, kern.R, D);
     const particleFields& P = s.P;
-    const std::size_t nP1 = s.model.phases.size() + 1;
+    const std::size_t nP = s.model.phases.size();
     // W <= W(0) for every kernel here: the terms' bounds
     const scalar W0 = kern.W0();
-    groupedSums sums(3*pts.size()*nP1, {W0*maxV, W0*maxVu, W0*maxVp});
-    #pragma omp parallel
+    groupedSums sums(3*pts.size()*nP, {W0*maxV, W0*maxVu, W0*maxVp});
+    sums.addOver(P.nOwned, [&](std::size_t i, groupedSums& mine)
     {
-        groupedSums mine = sums.emptyCopy();
-        #pragma omp for schedule(static)
-        for (std::size_t i = 0; i < P.nOwned; ++i)
+        if (P.kind[i] != fluidKind) return;
+        const Vec3 x(P.x[i], P.y[i], D == 3 ? P.z[i] : 0);
+        const scalar V = P.m[i]/P.rho[i];
+        grid.near(x, [&](std::size_t k)
         {
-            if (P.kind[i] != fluidKind) continue;
-            const Vec3 x(P.x[i], P.y[i], D == 3 ? P.z[i] : 0);
-            const scalar V = P.m[i]/P.rho[i];
-            grid.near(x, [&](std::size_t k)
-            {
-                const scalar r = mag(x - pts[k]);
-                if (r >= kern.R) return;
-                const scalar wV = kern.W(r)*V;
-                for (const std::size_t slot : {k*nP1, k*nP1 + 1 + std::size_t(P.phase[i])})
-                {
-                    mine[gV].add(slot, wV);
-                    mine[gVu].add(3*slot, wV*P.ux[i]);
-                    mine[gVu].add(3*slot + 1, wV*P.uy[i]);
-                    mine[gVu].add(3*slot + 2, wV*P.uz[i]);
-                    mine[gVp].add(slot, wV*P.p[i]);
-                }
-            });
-        }
-        #pragma omp critical
-        sums.add(mine);
-    }
-    sums.reduce();
+            const scalar r = mag(x - pts[k]);
+            if (r >= kern.R) return;
+            const scalar wV = kern.W(r)*V;
+            const std::size_t slot = k*nP + std::size_t(P.phase[i]);
+            mine[gV].add(slot, wV);
+            mine[gVu].add(3*slot, wV*P.ux[i]);
+            mine[gVu].add(3*slot + 1, wV*P.uy[i]);
+            mine[gVu].add(3*slot + 2, wV*P.uz[i]);
+            mine[gVp].add(slot, wV*P.p[i]);
+        });
+    });
     return sums;
 }
 
@@ -152,7 +143,7 @@ std::vector<std::vector<Vec3>> probes::sample(const runState& s) const
         maxVu = std::max({maxVu, std::abs(V*P.ux[i]), std::abs(V*P.uy[i]), std::abs(V*P.uz[i])});
         maxVp = std::max(maxVp, std::abs(V*P.p[i]));
     }
-    const std::size_t nP1 = s.model.phases.size() + 1, n = points_.size();
+    const std::size_t nP = s.model.phases.size(), n = points_.size();
     const groupedSums sums = withKernel(s.model.kernel, [&](auto k)
     {
         using K = decltype(k);
@@ -160,6 +151,7 @@ std::vector<std::vector<Vec3>> probes::sample(const runState& s) const
         if (s.model.dim == 2) return accumulate<K, 2>(s, points_, maxV, maxVu, maxVp);
         return accumulate<K, 3>(s, points_, maxV, maxVu, maxVp);
     });
+    const phaseTotals T(sums, nP);
 
     const scalar nan = std::numeric_limits<scalar>::quiet_NaN();
     std::vector<std::vector<Vec3>> out;
@@ -168,12 +160,11 @@ std::vector<std::vector<Vec3>> probes::sample(const runState& s) const
         std::vector<Vec3> v(n);
         for (std::size_t k = 0; k < n; ++k)
         {
-            const std::size_t mix = k*nP1, own = k*nP1 + 1 + f.phase;
-            const scalar Vall = sums[gV].value(mix), Vown = sums[gV].value(own);
+            const scalar Vall = T(gV, k, -1), Vown = T(gV, k, f.phase);
             if (f.what == probeField::kind::alpha) v[k].x = Vall > 0 ? Vown/Vall : nan;
-            else if (f.what == probeField::kind::p) v[k].x = Vown > 0 ? sums[gVp].value(own)/Vown : nan;
+            else if (f.what == probeField::kind::p) v[k].x = Vown > 0 ? T(gVp, k, f.phase)/Vown : nan;
             else
-                for (int c = 0; c < 3; ++c) v[k][c] = Vown > 0 ? sums[gVu].value(3*own + c)/Vown : nan;
+                for (int c = 0; c < 3; ++c) v[k][c] = Vown > 0 ? T(gVu, k, f.phase, c)/Vown : nan;
         }
         out.push_back(std::move(v));
     }

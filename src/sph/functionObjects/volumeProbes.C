@@ -13,8 +13,8 @@ namespace
 constexpr auto fluidKind = std::int32_t(particleKind::fluid);
 constexpr scalar pi = 3.14159265358979323846;
 
-//- Sum groups: volume, mass, momentum (3 slots), volume x pressure; slot (region r,
-//  phase j) = r (1 + nPhases) + (j + 1), j = -1 the mixture
+//- Sum groups: volume, mass, momentum (3 slots), volume x pressure; slots per
+//  (region, phase) as phaseTotals reads them
 enum group { gV = 0, gM = 1, gMu = 2, gVp = 3 };
 
 //- Volume of {x in [0, L] : n.x <= c} (n_i >= 0), dim dimensions: the
@@ -66,6 +66,7 @@ scalar volumeProbes::slabVolume(const Vec3& lo, const Vec3& hi, const Vec3& poin
 
 bool volumeProbes::region::inside(const Vec3& x) const
 {
+    for (int i = 0; i < 3; ++i) if (x[i] < lo[i] || x[i] > hi[i]) return false;
     if (shape) return shape->inside(x);
     return std::abs(dot(x - point, normal)) < halfThickness;
 }
@@ -117,7 +118,11 @@ void volumeProbes::readRegion(const word& name, const dictionary& r, const runSt
             const Vec3 lo = r.get<Vec3>("min"), hi = r.get<Vec3>("max");
             g.volume = 1;
             for (int i = 0; i < dim; ++i)
-                g.volume *= std::max(std::min(hi[i], box.max[i]) - std::max(lo[i], box.min[i]), scalar(0));
+            {
+                g.lo[i] = std::max(lo[i], box.min[i]);
+                g.hi[i] = std::min(hi[i], box.max[i]);
+                g.volume *= std::max(g.hi[i] - g.lo[i], scalar(0));
+            }
             if (!(g.volume > 0)) outside("lies outside", "min");
         }
         else
@@ -132,8 +137,9 @@ void volumeProbes::readRegion(const word& name, const dictionary& r, const runSt
             {
                 const scalar e = ro*std::sqrt(std::max(1 - axis[i]*axis[i], scalar(0)));
                 const scalar tol = 1e-12*std::max(box.max[i] - box.min[i], scalar(1));
-                if (std::min(a[i], b[i]) - e < box.min[i] - tol || std::max(a[i], b[i]) + e > box.max[i] + tol)
-                    outside("reaches out of", "point1");
+                g.lo[i] = std::min(a[i], b[i]) - e;
+                g.hi[i] = std::max(a[i], b[i]) + e;
+                if (g.lo[i] < box.min[i] - tol || g.hi[i] > box.max[i] + tol) outside("reaches out of", "point1");
             }
         }
     }
@@ -163,36 +169,27 @@ std::vector<std::vector<Vec3>> volumeProbes::sample(const runState& s) const
         maxMu = std::max({maxMu, std::abs(P.m[i]*P.ux[i]), std::abs(P.m[i]*P.uy[i]), std::abs(P.m[i]*P.uz[i])});
         maxVp = std::max(maxVp, std::abs(V*P.p[i]));
     }
-    const std::size_t nP1 = s.model.phases.size() + 1, n = regions_.size();
-    groupedSums sums(3*n*nP1, {maxV, maxM, maxMu, maxVp});
-    #pragma omp parallel
+    const std::size_t nP = s.model.phases.size(), n = regions_.size();
+    groupedSums sums(3*n*nP, {maxV, maxM, maxMu, maxVp});
+    sums.addOver(P.nOwned, [&](std::size_t i, groupedSums& mine)
     {
-        groupedSums mine = sums.emptyCopy();
-        #pragma omp for schedule(static)
-        for (std::size_t i = 0; i < P.nOwned; ++i)
+        if (P.kind[i] != fluidKind) return;
+        const Vec3 x(P.x[i], P.y[i], dim == 3 ? P.z[i] : 0);
+        const scalar V = P.m[i]/P.rho[i], m = P.m[i];
+        for (std::size_t k = 0; k < n; ++k)
         {
-            if (P.kind[i] != fluidKind) continue;
-            const Vec3 x(P.x[i], P.y[i], dim == 3 ? P.z[i] : 0);
-            const scalar V = P.m[i]/P.rho[i], m = P.m[i];
-            for (std::size_t k = 0; k < n; ++k)
-            {
-                if (!regions_[k].inside(x)) continue;
-                for (const std::size_t slot : {k*nP1, k*nP1 + 1 + std::size_t(P.phase[i])})
-                {
-                    mine[gV].add(slot, V);
-                    mine[gM].add(slot, m);
-                    mine[gMu].add(3*slot, m*P.ux[i]);
-                    mine[gMu].add(3*slot + 1, m*P.uy[i]);
-                    mine[gMu].add(3*slot + 2, m*P.uz[i]);
-                    mine[gVp].add(slot, V*P.p[i]);
-                }
-            }
+            if (!regions_[k].inside(x)) continue;
+            const std::size_t slot = k*nP + std::size_t(P.phase[i]);
+            mine[gV].add(slot, V);
+            mine[gM].add(slot, m);
+            mine[gMu].add(3*slot, m*P.ux[i]);
+            mine[gMu].add(3*slot + 1, m*P.uy[i]);
+            mine[gMu].add(3*slot + 2, m*P.uz[i]);
+            mine[gVp].add(slot, V*P.p[i]);
         }
-        #pragma omp critical
-        sums.add(mine);
-    }
-    sums.reduce();
+    });
 
+    const phaseTotals T(sums, nP);
     const scalar nan = std::numeric_limits<scalar>::quiet_NaN();
     std::vector<std::vector<Vec3>> out;
     for (const probeField& f : fields_)
@@ -200,12 +197,11 @@ std::vector<std::vector<Vec3>> volumeProbes::sample(const runState& s) const
         std::vector<Vec3> v(n);
         for (std::size_t k = 0; k < n; ++k)
         {
-            const std::size_t own = k*nP1 + 1 + f.phase;
-            const scalar Vown = sums[gV].value(own), Mown = sums[gM].value(own);
+            const scalar Vown = T(gV, k, f.phase), Mown = T(gM, k, f.phase);
             if (f.what == probeField::kind::alpha) v[k].x = Vown/regions_[k].volume;
-            else if (f.what == probeField::kind::p) v[k].x = Vown > 0 ? sums[gVp].value(own)/Vown : nan;
+            else if (f.what == probeField::kind::p) v[k].x = Vown > 0 ? T(gVp, k, f.phase)/Vown : nan;
             else
-                for (int c = 0; c < 3; ++c) v[k][c] = Mown > 0 ? sums[gMu].value(3*own + c)/Mown : nan;
+                for (int c = 0; c < 3; ++c) v[k][c] = Mown > 0 ? T(gMu, k, f.phase, c)/Mown : nan;
         }
         out.push_back(std::move(v));
     }

@@ -27,9 +27,9 @@ Description
 
     One file per field (OpenFOAM's probes format, probeFields.H), a column
     per region, the regions named in the header:
-        # Region 0 ring annulus volume 1.178e-05
         postProcessing/<name>/<startTime>/<field>
-    Rows as probes writes them (probes.H).
+        # Region 0 ring annulus volume 1.178e-05
+    Rows, and when they are written, as for probes (probes.H).
 
 Usage (system/controlDict)
     functions
@@ -96,6 +96,7 @@ private:
         Vec3 point, normal;                     // slice
         scalar halfThickness = 0;
         scalar volume = 0;
+        Vec3 lo{-1e300, -1e300, -1e300}, hi{1e300, 1e300, 1e300};   // bounds: a cheap test first
         bool inside(const Vec3& x) const;
     };
     void readRegion(const word& name, const dictionary& r, const runState& s);
