@@ -7,7 +7,8 @@ Sets up the liquid cylinder of tests/python/test_probes.py (3D, periodic) at abo
 regions (annulus, cylinder, box, slice), then reads each object's timing line
 ("functionObject <name>: N calls, R rows, S s") from
   - sphFoam -postProcess on the set-up time (serial; one row), and
-  - a run of two steps on --np ranks (a row at the start and after each step).
+  - a run of two steps on --np ranks (a row at the start and after each step; --np 0:
+    none), with the solver's cost per particle-step from its run summary for comparison.
 The cost per row is linear in the particle count (one pass over the particles).
 """
 
@@ -22,6 +23,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from sphcase import run, run_parallel, write  # noqa: E402
+from test_parallel import decompose_dict  # noqa: E402
 from test_probes import C, L, R, cylinder_case, functions_dict  # noqa: E402
 
 
@@ -58,17 +60,21 @@ def main() -> None:
         # two steps, below the acoustic bound of Eq. 17 (C1 h/c = 0.05 dx / (1 m/s) here)
         write(case, "system/controlDict.test", f"endTime {0.08*dx:.6g}; deltaT {0.04*dx:.6g}; adjustTimeStep no;\n"
               + objects(a.probes))
-        write(case, "system/decomposeParDict", "FoamFile { version 2.0; format ascii; class dictionary; "
-              f"object decomposeParDict; }}\nnumberOfSubdomains {a.np};\nmethod simple;\n"
-              f"simpleCoeffs {{ n ({a.np} 1 1); delta 0.001; }}\n")
+        decompose_dict(case, max(a.np, 1), "simple", f"simpleCoeffs {{ n ({max(a.np, 1)} 1 1); delta 0.001; }}")
         t0 = time.time()
         run("sphSetParticles", case, threads=a.threads)
         print(f"{n**3} particles ({n}^3), set up in {time.time() - t0:.1f} s; {a.probes} probes, 4 regions; "
               f"{a.threads} thread(s) per rank", flush=True)
-        runs = (("postProcess, serial", lambda: run("sphFoam", case, "-postProcess", threads=a.threads)),
-                (f"run, {a.np} ranks", lambda: run_parallel("sphFoam", case, a.np, threads=a.threads)))
+        runs = [("postProcess, serial", lambda: run("sphFoam", case, "-postProcess", threads=a.threads))]
+        if a.np > 0:
+            runs.append((f"run, {a.np} ranks", lambda: run_parallel("sphFoam", case, a.np, threads=a.threads)))
         for what, go in runs:
-            for name, (rows, s) in timing(go()).items():
+            log = go()
+            step = re.findall(r"Run summary: (\d+) steps, .* ([0-9.e+-]+) us per particle-step per core", log)
+            if step:
+                print(f"{what:20s} solver   {step[0][0]} steps  {1e-6*float(step[0][1])*n**3/a.np/a.threads:8.4f} s "
+                      f"per step  ({step[0][1]} us per particle-step per core)", flush=True)
+            for name, (rows, s) in timing(log).items():
                 print(f"{what:20s} {name:8s} {rows} rows  {s/rows:8.4f} s per row  "
                       f"{1e9*s/rows/n**3:6.2f} ns per particle-row", flush=True)
 

@@ -20,6 +20,7 @@ import pytest
 
 from sph4foam.particles import KIND_FLUID, read_particles, time_series
 from sphcase import CASES, copy_case, dambreak_case, run, run_parallel, write
+from test_parallel import SLABS, _clone, decompose_dict
 
 HEADER = "FoamFile {{ version 2.0; format ascii; class dictionary; object {}; }}\n"
 
@@ -215,17 +216,10 @@ def _files(case: Path) -> dict[str, bytes]:
             if p.is_file()}
 
 
-def test_one_and_two_ranks_write_the_same_bytes(dambreak, tmp_path):
-    par = tmp_path / "np2"
-    shutil.copytree(dambreak.parent, par)
-    par = par / dambreak.name
-    for t, p in time_series(par):
-        if t > 0:
-            shutil.rmtree(p.parent)
+def test_one_and_two_ranks_write_the_same_bytes(dambreak):
+    par = _clone(dambreak, "np2")
     shutil.rmtree(par / "postProcessing")
-    write(par, "system/decomposeParDict", "FoamFile { version 2.0; format ascii; class dictionary; "
-          "object decomposeParDict; }\nnumberOfSubdomains 2;\nmethod simple;\n"
-          "simpleCoeffs { n (2 1 1); delta 0.001; }\n")
+    decompose_dict(par, 2, "simple", SLABS[2])
     log = run_parallel("sphFoam", par, 2)
     assert "Ranks: 2" in log and "functionObject steps: " in log
     serial, parallel = _files(dambreak), _files(par)
