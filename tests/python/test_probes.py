@@ -268,3 +268,44 @@ def test_func_dict_time_select(dambreak, tmp_path):
     # the same point in the controlDict's pts reads the same pressure
     _, p_pts = read_probe_file(dambreak / "postProcessing/pts/0/p")
     assert p_abs[:, 0].tolist() == p_pts[:, 0].tolist()
+
+
+
+def _openfoam_layout(line: str) -> str:
+    """The row rebuilt by OpenFOAM's probes rule (v1912, writePrecision 10): each entry in a
+    field of 17 (precision + 7), right-aligned, separated by one space; a vector's width is
+    that of its '(' only."""
+    import re
+    items = re.findall(r"\([^)]*\)|\S+", line)
+    out = [items[0].rjust(17)]
+    for it in items[1:]:
+        out.append(" " + ("(".rjust(17) + it[1:] if it.startswith("(") else it.rjust(17)))
+    return "".join(out)
+
+
+def test_layout_matches_openfoam_probes(dambreak, tmp_path):
+    """interFoam's own probes (the damBreak tutorial at 20 x 10 cells, two steps,
+    writePrecision 10) and this project's: the same header lines and the same row layout."""
+    import subprocess
+    from sphcase import TUTORIALS, env
+    case = tmp_path / "interFoam"
+    shutil.copytree(TUTORIALS / "damBreak/interFoam", case)
+    write(case, "system/blockMeshDict.quick", "nx 20; ny 10;\n")
+    shutil.copytree(case / "0.orig", case / "0")
+    cd = case / "system/controlDict"
+    cd.write_text(cd.read_text().replace("functions", "unusedFunctions", 1) +
+                  "\nendTime 0.0002; writePrecision 10;\n" + functions_dict(
+                      "pts { type probes; libs (\"libsampling.so\"); fields (alpha.water U); "
+                      "probeLocations ((0.02 0.02 0.0007) (0.2 0.13 0.0007)); }"))
+    for tool in ("blockMesh", "setFields", "interFoam"):
+        r = subprocess.run([tool, "-case", str(case)], env=env(), capture_output=True, text=True)
+        assert r.returncode == 0, tool + r.stdout[-2000:] + r.stderr[-2000:]
+    for field in ("U", "alpha.water"):
+        theirs = (case / "postProcessing/pts/0" / field).read_text().splitlines()
+        ours = (dambreak / "postProcessing/pts/0" / field).read_text().splitlines()
+        assert theirs[0] == "# Probe 0 (0.02 0.02 0.0007)" and ours[0] == "# Probe 0 (0.02 0.02 0)"
+        # theirs 2 probes, ours 3: their title lines, then "# Time", agree as far as theirs goes
+        assert ours[3].startswith(theirs[2]) and ours[4] == theirs[3] == "#" + "Time".rjust(16)
+        assert theirs[2] == "#" + "Probe".rjust(16) + "".join(" " + str(k).rjust(17) for k in range(2))
+        for line in theirs[4:] + ours[5:]:
+            assert line == _openfoam_layout(line), line

@@ -75,7 +75,7 @@ void groupedSums::reduce()
 std::string foamVector(const Vec3& v)
 {
     std::ostringstream os;
-    os.precision(10);
+    os.precision(probePrecision);
     os << '(' << v.x << ' ' << v.y << ' ' << v.z << ')';
     return os.str();
 }
@@ -110,8 +110,9 @@ void fieldSampler::write(const runState& s)
         const bool vector = fields_[j].what == probeField::kind::U;
         for (const Vec3& v : values[j])
         {
+            // OpenFOAM's width applies to a vector's '(' only
             f << ' ' << std::setw(w);
-            if (vector) f << foamVector(v);
+            if (vector) f << '(' << v.x << ' ' << v.y << ' ' << v.z << ')';
             else f << v.x;
         }
         f << std::endl;

@@ -21,12 +21,17 @@ Description
         postProcessing/<name>/<startTime>/<field>
         # Probe 0 (0.1 0.05 0)              (volumeProbes: # Region 0 <name> ...)
         # Probe 1 (0.2 0.05 0)
-        #       Probe             0             1
-        #        Time
-                    0         0.998             1
-                1e-05  (0.1 0 -0.02)  (0 0 0)     (a vector: (x y z))
-    Columns right-aligned in 13 characters, values with 10 significant digits,
-    nan where a value is not defined (no particle to sample); flushed per row.
+        #           Probe                 0                 1
+        #            Time
+                        0             0.998                 1
+                    1e-05                 (0.1 0 -0.02)                 (0 0 0)
+    as OpenFOAM (v1912) writes them with writePrecision 10: columns
+    right-aligned in 17 characters (precision + 7; a vector's width is that of
+    its opening bracket), nan where a value is not defined (no particle to
+    sample); flushed per row. Unlike OpenFOAM's, whose first row is after the
+    first step, the start time has a row too (when the writeControl writes
+    there: functionObject.H), so that -postProcess over the written times
+    gives the in-run file.
 
     Sums over particles go through exactSums (exactSum.H): each rank adds its
     owned particles' terms and the totals are exact, so a row is the same bit
@@ -133,8 +138,10 @@ private:
     std::vector<std::ofstream> files_;
 };
 
-//- OpenFOAM's column width of probe files (precision 6 + 7)
-constexpr int probeColumnWidth = 13;
+//- The digits of probe files (functionObject::openStream's precision) and
+//  OpenFOAM's column width for them: precision + 7
+constexpr int probePrecision = 10;
+constexpr int probeColumnWidth = probePrecision + 7;
 
 //- A point as OpenFOAM writes it: (x y z)
 std::string foamVector(const Vec3& v);
