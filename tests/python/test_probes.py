@@ -24,8 +24,9 @@ from test_parallel import SLABS, _clone, decompose_dict
 
 HEADER = "FoamFile {{ version 2.0; format ascii; class dictionary; object {}; }}\n"
 
-# the liquid cylinder: axis along z at (C, C), radius R, in a gas; lattice dx
-DX, L, LZ, C, R = 0.001, 0.04, 0.006, 0.02, 0.01
+# the liquid cylinder: axis along z at (C, C), radius R, in a gas, and a liquid sheet
+# SHEET thick along the side y = L; lattice dx
+DX, L, LZ, C, R, SHEET = 0.001, 0.04, 0.006, 0.02, 0.01, 0.003
 RI, RO = 0.006, 0.014
 
 
@@ -39,8 +40,8 @@ def read_probe_file(path: Path):
 
 
 def cylinder_case(root: Path, dx: float = DX, lz: float = LZ) -> Path:
-    """A 3D periodic box (L x L x lz) with a liquid cylinder of radius R along z, in gas, on
-    a lattice of spacing dx."""
+    """A 3D periodic box (L x L x lz) with a liquid cylinder of radius R along z and a
+    liquid sheet along y = L, in gas, on a lattice of spacing dx."""
     case = root / "cylinder"
     for d in ("system", "constant"):
         (case / d).mkdir(parents=True)
@@ -62,6 +63,7 @@ def cylinder_case(root: Path, dx: float = DX, lz: float = LZ) -> Path:
           "fluids {\n"
           f"  jet {{ phase liquid; geometry {{ type cylinder; point1 ({C} {C} -1); point2 ({C} {C} 1); "
           f"radius {R}; }} }}\n"
+          f"  sheet {{ phase liquid; geometry {{ type box; min (-1 {L - SHEET} -1); max (1 1 1); }} }}\n"
           "  gas { phase gas; geometry { type box; min (-1 -1 -1); max (1 1 1); } }\n}\n")
     return case
 
@@ -92,7 +94,7 @@ def cylinder(tmp_path_factory):
     {{
         type probes;
         fields (alpha.liquid U.liquid p);
-        probeLocations (({C} {C} 0.003) (0.002 0.002 0.003) ({C + R} {C} 0.003));
+        probeLocations (({C} {C} 0.003) (0.002 0.008 0.003) ({C + R} {C} 0.003) ({C} 0 0.003) ({C} {L} 0.003));
     }}
     """))
     run("sphSetParticles", case)
@@ -119,11 +121,11 @@ def test_ring_probe_reads_the_liquid_cylinder(cylinder):
     exact = (R**2 - RI**2)/(RO**2 - RI**2)
     print(f"ring alpha {alpha[0, 0]:.6f}, exact {exact}, error {alpha[0, 0]/exact - 1:+.2%}")
     assert alpha[0, 0] == pytest.approx(exact, rel=0.03)
-    # the slice across the column: the liquid's area fraction pi R^2 / L^2, the count of
-    # the lattice points in the circle R = 10 dx (about 314)
+    # the slice across the column: the liquid's area fraction (pi R^2 + SHEET L)/L^2, the
+    # count of the lattice points in the circle R = 10 dx (about 314) and in the sheet (exact)
     slab = (np.abs(x[:, 2] - 0.003) < 0.001) & liquid
     assert alpha[0, 3] == pytest.approx(vol[slab].sum()/(L*L*0.002), rel=1e-9)
-    assert alpha[0, 3] == pytest.approx(math.pi*R**2/L**2, rel=0.03)
+    assert alpha[0, 3] == pytest.approx((math.pi*R**2 + SHEET*L)/L**2, rel=0.03)
 
 
 def test_oblique_slice_volume(cylinder):
@@ -158,6 +160,9 @@ def test_boxes_in_a_uniform_block_read_one_and_zero(cylinder):
     # point probes: on the axis all liquid, in the corner none, on the surface a mixture
     _, a = read_probe_file(cylinder / "postProcessing/points/0/alpha.liquid")
     assert a[0, 0] == 1 and a[0, 1] == 0 and 0.3 < a[0, 2] < 0.7
+    # on the periodic sides y = 0 and y = L: the sheet on one side, gas on the other, seen
+    # alike from both (without the images y = 0 would read 0 and y = L 1)
+    assert 0.3 < a[0, 3] < 0.7 and a[0, 3] == pytest.approx(a[0, 4], rel=1e-12)
     _, u = read_probe_file(cylinder / "postProcessing/points/0/U.liquid")
     assert np.all(u[0, :3] == 0) and np.all(np.isnan(u[0, 3:6]))
 
@@ -165,8 +170,8 @@ def test_boxes_in_a_uniform_block_read_one_and_zero(cylinder):
 def test_probe_files_in_openfoam_layout(cylinder):
     text = (cylinder / "postProcessing/points/0/U.liquid").read_text().splitlines()
     assert text[0] == f"# Probe 0 ({C} {C} 0.003)"
-    assert text[3].split() == ["#", "Probe", "0", "1", "2"] and text[4].split() == ["#", "Time"]
-    assert text[5].split()[:4] == ["0", "(0", "0", "0)"]
+    assert text[5].split() == ["#", "Probe", "0", "1", "2", "3", "4"] and text[6].split() == ["#", "Time"]
+    assert text[7].split()[:4] == ["0", "(0", "0", "0)"]
     ring = (cylinder / "postProcessing/rings/0/alpha.liquid").read_text().splitlines()
     assert ring[0].startswith("# Region 0 ring annulus volume ")
 

@@ -15,23 +15,44 @@ namespace
 
 constexpr auto fluidKind = std::int32_t(particleKind::fluid);
 
-//- The probe points binned in cells as wide as the support radius: a particle
-//  visits only the points of the 3^d cells around it
+//- A probe point, or its periodic image (at) across a periodic side of the domain
+struct pointImage { std::size_t k; Vec3 at; };
+
+//- The probe points, and their images within R of a periodic side (so that a
+//  point near it sees the particles across), binned in cells as wide as the
+//  support radius R: a particle visits only the points of the 3^d cells around it
 class pointGrid
 {
 public:
-    pointGrid(const std::vector<Vec3>& pts, scalar R, int dim)
+    pointGrid(const std::vector<Vec3>& pts, scalar R, int dim, const domainBox& box)
         : dim_(dim), invR_(1/R)
     {
-        lo_ = hi_ = pts.front();
-        for (const Vec3& p : pts)
-            for (int i = 0; i < 3; ++i) { lo_[i] = std::min(lo_[i], p[i]); hi_[i] = std::max(hi_[i], p[i]); }
+        std::vector<pointImage> all;
+        for (std::size_t k = 0; k < pts.size(); ++k)
+        {
+            std::vector<Vec3> images{pts[k]};
+            for (int i = 0; i < dim; ++i)
+            {
+                if (!box.periodic[i]) continue;
+                const scalar L = box.max[i] - box.min[i];
+                for (std::size_t j = 0, n = images.size(); j < n; ++j)
+                {
+                    Vec3 a = images[j];
+                    if (a[i] - box.min[i] < R) { a[i] += L; images.push_back(a); }
+                    else if (box.max[i] - a[i] < R) { a[i] -= L; images.push_back(a); }
+                }
+            }
+            for (const Vec3& a : images) all.push_back({k, a});
+        }
+        lo_ = hi_ = all.front().at;
+        for (const auto& p : all)
+            for (int i = 0; i < 3; ++i) { lo_[i] = std::min(lo_[i], p.at[i]); hi_[i] = std::max(hi_[i], p.at[i]); }
         lo_ -= Vec3(R, R, R);
         hi_ += Vec3(R, R, R);
-        for (std::size_t k = 0; k < pts.size(); ++k) cells_[key(cellOf(pts[k]))].push_back(k);
+        for (const auto& p : all) cells_[key(cellOf(p.at))].push_back(p);
     }
 
-    //- fn(k) for every point k of the cells around x (some beyond the support)
+    //- fn(point) for every point (or image) of the cells around x (some beyond the support)
     template<class Fn> void near(const Vec3& x, Fn&& fn) const
     {
         for (int i = 0; i < dim_; ++i) if (x[i] < lo_[i] || x[i] > hi_[i]) return;
@@ -42,7 +63,7 @@ public:
                 for (int e = -dz; e <= dz; ++e)
                 {
                     const auto it = cells_.find(key({c[0] + a, c[1] + b, c[2] + e}));
-                    if (it != cells_.end()) for (std::size_t k : it->second) fn(k);
+                    if (it != cells_.end()) for (const pointImage& p : it->second) fn(p);
                 }
     }
 
@@ -61,7 +82,7 @@ private:
     int dim_;
     scalar invR_;
     Vec3 lo_, hi_;
-    std::unordered_map<long long, std::vector<std::size_t>> cells_;
+    std::unordered_map<long long, std::vector<pointImage>> cells_;
 };
 
 //- Sum groups: kernel-weighted volume, volume x velocity (3 slots), volume x pressure;
@@ -74,7 +95,7 @@ template<class K, int D>
 groupedSums accumulate(const runState& s, const std::vector<Vec3>& pts, scalar maxV, scalar maxVu, scalar maxVp)
 {
     const boundKernel<K, D> kern(s.model.h);
-    const pointGrid grid(pts, kern.R, D);
+    const pointGrid grid(pts, kern.R, D, s.model.domain);
     const particleFields& P = s.P;
     const std::size_t nP = s.model.phases.size();
     // W <= W(0) for every kernel here: the terms' bounds
@@ -85,12 +106,12 @@ groupedSums accumulate(const runState& s, const std::vector<Vec3>& pts, scalar m
         if (P.kind[i] != fluidKind) return;
         const Vec3 x(P.x[i], P.y[i], D == 3 ? P.z[i] : 0);
         const scalar V = P.m[i]/P.rho[i];
-        grid.near(x, [&](std::size_t k)
+        grid.near(x, [&](const pointImage& q)
         {
-            const scalar r = mag(x - pts[k]);
+            const scalar r = mag(x - q.at);
             if (r >= kern.R) return;
             const scalar wV = kern.W(r)*V;
-            const std::size_t slot = k*nP + std::size_t(P.phase[i]);
+            const std::size_t slot = q.k*nP + std::size_t(P.phase[i]);
             mine[gV].add(slot, wV);
             mine[gVu].add(3*slot, wV*P.ux[i]);
             mine[gVu].add(3*slot + 1, wV*P.uy[i]);

@@ -9,7 +9,8 @@ Description
         U(x)             = sum_b W V_b u_b / sum_b W V_b      (all phases)
         U.<phase>(x)     = sum_{b in phase} W V_b u_b / sum_{b in phase} W V_b
         p(x), p.<phase>  likewise with p_b
-    V_b = m_b/rho_b. A value is nan where no (such) particle is within the
+    V_b = m_b/rho_b. Across a periodic side of the domain box the particles of
+    the other side count (at their periodic image). A value is nan where no (such) particle is within the
     support radius of the point (e.g. a probe in the air of a freeSurface case,
     or U.air where there is no air). In a freeSurface case alpha.<liquid> is 1
     wherever there is liquid within the support.
