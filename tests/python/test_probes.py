@@ -221,12 +221,13 @@ def _files(case: Path) -> dict[str, bytes]:
             if p.is_file()}
 
 
-def test_one_and_two_ranks_write_the_same_bytes(dambreak):
-    par = _clone(dambreak, "np2")
+@pytest.mark.parametrize("n, method", [(2, "simple"), (3, "rcb")])
+def test_ranks_write_the_same_bytes(dambreak, n, method):
+    par = _clone(dambreak, f"np{n}")
     shutil.rmtree(par / "postProcessing")
-    decompose_dict(par, 2, "simple", SLABS[2])
-    log = run_parallel("sphFoam", par, 2)
-    assert "Ranks: 2" in log and "functionObject steps: " in log
+    decompose_dict(par, n, method, SLABS[n] if method == "simple" else "")
+    log = run_parallel("sphFoam", par, n)
+    assert f"Ranks: {n}" in log and "functionObject steps: " in log
     serial, parallel = _files(dambreak), _files(par)
     assert len(serial) == 8 and serial.keys() == parallel.keys()
     for k in serial:
