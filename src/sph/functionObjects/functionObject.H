@@ -5,8 +5,10 @@ Description
     A function object observes the run: after every time step (in-run) or on
     every written time (sphFoam -postProcess). Each one is selected by 'type'
     from a registry and writes its data under
-        <case>/postProcessing/<name>/<startTime>/<file>.dat
-    as OpenFOAM does: '#' header lines, then one tab-separated row per write.
+        <case>/postProcessing/<name>/<startTime>/<file>
+    as OpenFOAM does: '#' header lines, then one row per write (openBoundaryFlux:
+    massFlow.dat, tab-separated; probes and volumeProbes: a file per field in
+    OpenFOAM's probes layout, probeFields.H).
     A restart starts a new <startTime> directory, so nothing written before is
     overwritten; a file is appended and flushed after every row, so a killed run
     keeps every complete row.
@@ -35,7 +37,8 @@ Post-processing (sphFoam -postProcess)
 
     Runs the function objects on written times, in time order, and exits;
     in serial (one whole particles.hdf per time; no -parallel).
-        -func NAME     only the object NAME of the 'functions' dictionary
+        -func NAME     only the object NAME of the 'functions' dictionary (once:
+                       for several, -funcs)
         -funcs '(a b)' only these (-func and -funcs together: the union);
                        an unknown name is fatal and lists the valid ones
         -dict FILE     the 'functions' of FILE (absolute, or relative to the

@@ -49,6 +49,9 @@ Description
 namespace sph
 {
 
+//- The particles sampled: fluid (not walls, not open-boundary buffers)
+constexpr auto sampledKind = std::int32_t(particleKind::fluid);
+
 struct probeField
 {
     enum class kind { alpha, U, p };

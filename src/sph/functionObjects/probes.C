@@ -13,7 +13,6 @@ namespace sph
 namespace
 {
 
-constexpr auto fluidKind = std::int32_t(particleKind::fluid);
 
 //- A probe point, or its periodic image (at) across a periodic side of the domain
 struct pointImage { std::size_t k; Vec3 at; };
@@ -103,7 +102,7 @@ groupedSums accumulate(const runState& s, const std::vector<Vec3>& pts, scalar m
     groupedSums sums(3*pts.size()*nP, {W0*maxV, W0*maxVu, W0*maxVp});
     sums.addOver(P.nOwned, [&](std::size_t i, groupedSums& mine)
     {
-        if (P.kind[i] != fluidKind) return;
+        if (P.kind[i] != sampledKind) return;
         const Vec3 x(P.x[i], P.y[i], D == 3 ? P.z[i] : 0);
         const scalar V = P.m[i]/P.rho[i];
         grid.near(x, [&](const pointImage& q)
@@ -158,7 +157,7 @@ std::vector<std::vector<Vec3>> probes::sample(const runState& s) const
     #pragma omp parallel for reduction(max: maxV, maxVu, maxVp)
     for (std::size_t i = 0; i < P.nOwned; ++i)
     {
-        if (P.kind[i] != fluidKind) continue;
+        if (P.kind[i] != sampledKind) continue;
         const scalar V = P.m[i]/P.rho[i];
         maxV = std::max(maxV, std::abs(V));
         maxVu = std::max({maxVu, std::abs(V*P.ux[i]), std::abs(V*P.uy[i]), std::abs(V*P.uz[i])});

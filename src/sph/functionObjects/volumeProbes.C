@@ -10,9 +10,6 @@ namespace sph
 namespace
 {
 
-constexpr auto fluidKind = std::int32_t(particleKind::fluid);
-constexpr scalar pi = 3.14159265358979323846;
-
 //- Sum groups: volume, mass, momentum (3 slots), volume x pressure; slots per
 //  (region, phase) as phaseTotals reads them
 enum group { gV = 0, gM = 1, gMu = 2, gVp = 3 };
@@ -130,7 +127,7 @@ void volumeProbes::readRegion(const word& name, const dictionary& r, const runSt
             const Vec3 a = r.get<Vec3>("point1"), b = r.get<Vec3>("point2");
             const scalar ro = r.get<scalar>(g.type == "annulus" ? "outerRadius" : "radius");
             const scalar ri = g.type == "annulus" ? r.get<scalar>("innerRadius") : 0;
-            g.volume = pi*(ro*ro - ri*ri)*mag(b - a);
+            g.volume = kernels::pi*(ro*ro - ri*ri)*mag(b - a);
             // the end discs reach ro sqrt(1 - axis_i^2) from the axis in direction i
             const Vec3 axis = (b - a)/mag(b - a);
             for (int i = 0; i < 3; ++i)
@@ -162,7 +159,7 @@ std::vector<std::vector<Vec3>> volumeProbes::sample(const runState& s) const
     #pragma omp parallel for reduction(max: maxV, maxM, maxMu, maxVp)
     for (std::size_t i = 0; i < P.nOwned; ++i)
     {
-        if (P.kind[i] != fluidKind) continue;
+        if (P.kind[i] != sampledKind) continue;
         const scalar V = P.m[i]/P.rho[i];
         maxV = std::max(maxV, std::abs(V));
         maxM = std::max(maxM, std::abs(P.m[i]));
@@ -173,7 +170,7 @@ std::vector<std::vector<Vec3>> volumeProbes::sample(const runState& s) const
     groupedSums sums(3*n*nP, {maxV, maxM, maxMu, maxVp});
     sums.addOver(P.nOwned, [&](std::size_t i, groupedSums& mine)
     {
-        if (P.kind[i] != fluidKind) return;
+        if (P.kind[i] != sampledKind) return;
         const Vec3 x(P.x[i], P.y[i], dim == 3 ? P.z[i] : 0);
         const scalar V = P.m[i]/P.rho[i], m = P.m[i];
         for (std::size_t k = 0; k < n; ++k)
