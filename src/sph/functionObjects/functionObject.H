@@ -65,9 +65,11 @@ Post-processing (sphFoam -postProcess)
 
     Parallel runs (the rule for every function object): write() and start()
     run on every rank with that rank's particles; totals are reduced through
-    Pstream (exact for counts, min and max; sums of doubles that only go into
-    a file may use Pstream::reduceSumLog); files are opened by the master only
-    (openFile gives the other ranks a stream that discards what is written).
+    Pstream (exact for counts, min and max; sums of doubles through exactSums,
+    exactSum.H, so that a file is the same bit for bit on any rank count, as
+    probes and volumeProbes do; openBoundaryFlux's masses, a monitor, use
+    Pstream::reduceSumLog); files are opened by the master only (openFile and
+    openStream give the other ranks a stream that discards what is written).
 \*---------------------------------------------------------------------------*/
 #pragma once
 
