@@ -20,6 +20,8 @@ add_library(sphModels SHARED
     setup/latticeFill.C
     functionObjects/functionObject.C
     functionObjects/openBoundaryFlux.C
+    functionObjects/meshProjection.C
+    functionObjects/meshProjectionSums.C
     parallel/decomposition.C
     parallel/timeSelection.C
     parallel/Pstream.C
@@ -39,12 +41,13 @@ target_include_directories(sphModels PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/functionObjects
     ${CMAKE_CURRENT_SOURCE_DIR}/parallel
 )
-target_link_libraries(sphModels PUBLIC sphCore OpenMP::OpenMP_CXX PkgConfig::HDF5 MPI::MPI_CXX)
+target_link_libraries(sphModels PUBLIC sphCore sphFoamMesh OpenMP::OpenMP_CXX PkgConfig::HDF5 MPI::MPI_CXX)
 
 # sphFoamMesh: OpenFOAM polyMesh reading (ASCII/binary, gzip) and point location
 add_library(sphFoamMesh SHARED
     foam/polyMesh.C
     foam/cellLocator.C
+    foam/foamFields.C
 )
 target_include_directories(sphFoamMesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/foam)
 target_link_libraries(sphFoamMesh PUBLIC sphCore OpenMP::OpenMP_CXX PRIVATE ZLIB::ZLIB)

@@ -1,5 +1,6 @@
 #include "functionObject.H"
 #include "error.H"
+#include "meshProjection.H"
 #include "openBoundaryFlux.H"
 #include "Pstream.H"
 #include "runTime.H"
@@ -58,12 +59,13 @@ std::ofstream& functionObject::openFile(const runState& s, const std::string& fi
     return file_;
 }
 
-std::vector<word> functionObject::types() { return {"openBoundaryFlux"}; }
+std::vector<word> functionObject::types() { return {"openBoundaryFlux", "meshProjection"}; }
 
 std::unique_ptr<functionObject> functionObject::New(const word& name, const dictionary& d)
 {
     const word type = d.getWord("type", types());
     if (type == "openBoundaryFlux") return std::make_unique<openBoundaryFlux>(name, d);
+    if (type == "meshProjection") return std::make_unique<meshProjection>(name, d);
     fatalIOError("Unknown function object type " + type, d.location("type"), d.scopedKey("type"), types());
 }
 
