@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sphcase import ROOT, env
+from sphcase import ROOT, dambreak_case, env, run
 
 SKEWED = ROOT / "tests" / "data" / "meshes" / "skewedBlock" / "system"
 
@@ -63,6 +63,41 @@ def block_mesh(case: Path, lo, hi, cells, patches: dict[str, str], types: dict[s
     foam_tool("blockMesh", case)
     (case / "case.foam").touch()
     return case
+
+
+DX = 0.005715                     # the coarse dam break's spacing (sphcase.dambreak_case)
+GRID = (12, 8)                    # dambreak_with_mesh's cells: 4 dx by 3 dx, aligned with the lattice
+PATCHES = {"left": "xmin", "walls": "xmax ymin", "top": "ymax", "frontAndBack": "zmin zmax"}
+TYPES = {"left": "symmetryPlane", "top": "patch", "frontAndBack": "empty"}
+
+
+def dambreak_with_mesh(root: Path) -> tuple[Path, Path]:
+    """The coarse dam break set up (root/db/freeSurface, its 0/ the template of synthetic particle
+    files) and a one-cell-thick mesh over its first 48 x 24 dx (root/mesh, GRID cells aligned with
+    the particle lattice, patches PATCHES of types TYPES)."""
+    case = dambreak_case(root / "db")
+    run("sphSetParticles", case)
+    mesh = block_mesh(root / "mesh", (0, 0, -DX/2), (GRID[0]*4*DX, GRID[1]*3*DX, DX/2), (*GRID, 1), PATCHES, TYPES)
+    return case, mesh
+
+
+def set_functions(case: Path, body: str) -> None:
+    """The case's controlDict with these function objects (its empty functions block, or appended)."""
+    cd = case / "system" / "controlDict"
+    text = cd.read_text()
+    block = "functions\n{\n" + body + "\n}\n"
+    cd.write_text(text.replace("functions\n{\n}", block) if "functions\n{\n}" in text else text + block)
+
+
+def new_case(tmp: Path, base: tuple[Path, Path], functions: str) -> tuple[Path, Path]:
+    """Copies of dambreak_with_mesh's case (tmp/case) and mesh (tmp/mesh: meshCase "../mesh"), the
+    case's controlDict with these function objects."""
+    case, mesh = base
+    c, m = tmp / "case", tmp / "mesh"
+    shutil.copytree(case, c)
+    shutil.copytree(mesh, m)
+    set_functions(c, functions)
+    return c, m
 
 
 def rewrite_particles(src: Path, dst: Path, points, *, U=None, mass=None, rho=None, phase=None, kind=None,

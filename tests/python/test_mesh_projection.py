@@ -25,46 +25,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from projcase import block_mesh, foam_tool, lattice, read_field, rewrite_particles
-from sphcase import TUTORIALS, copy_case, dambreak_case, run, run_parallel
+from projcase import (DX, GRID, PATCHES, block_mesh, dambreak_with_mesh, foam_tool, lattice, new_case, read_field,
+                      rewrite_particles, set_functions)
+from sphcase import TUTORIALS, copy_case, run, run_parallel
 
 pytestmark = pytest.mark.skipif(shutil.which("blockMesh") is None, reason="OpenFOAM blockMesh not available")
 
-DX = 0.005715                     # the coarse dam break's spacing (sphcase.dambreak_case)
-NX, NY = 12, 8                    # cells of 4 dx by 3 dx
+NX, NY = GRID
 CX, CY = 4*DX, 3*DX
 RHO = 1000.0
-PATCHES = {"left": "xmin", "walls": "xmax ymin", "top": "ymax", "frontAndBack": "zmin zmax"}
-TYPES = {"left": "symmetryPlane", "top": "patch", "frontAndBack": "empty"}
 
 
 @pytest.fixture(scope="module")
 def base(tmp_path_factory):
-    """The coarse dam break set up (its 0/ is the template of the synthetic files) and the mesh."""
-    root = tmp_path_factory.mktemp("projection")
-    case = dambreak_case(root / "db")
-    run("sphSetParticles", case)
-    mesh = block_mesh(root / "mesh", (0, 0, -DX/2), (NX*CX, NY*CY, DX/2), (NX, NY, 1), PATCHES, TYPES)
-    return case, mesh
-
-
-def set_functions(case: Path, body: str) -> None:
-    cd = case / "system" / "controlDict"
-    text = cd.read_text()
-    block = "functions\n{\n" + body + "\n}\n"
-    cd.write_text(text.replace("functions\n{\n}", block) if "functions\n{\n}" in text else text + block)
-
-
-def new_case(tmp: Path, base, functions: str) -> tuple[Path, Path]:
-    """Copies of the set-up case (tmp/case) and the mesh (tmp/mesh), the case's controlDict with
-    these function objects."""
-    case, mesh = base
-    c = tmp / "case"
-    shutil.copytree(case, c)
-    m = tmp / "mesh"
-    shutil.copytree(mesh, m)
-    set_functions(c, functions)
-    return c, m
+    return dambreak_with_mesh(tmp_path_factory.mktemp("projection"))
 
 
 def block(shift=0.0, nx=10, ny=20):

@@ -140,7 +140,7 @@ void meshProjection::start(const runState& s)
 {
     Pstream::everyRank([&]()
     {
-        meshCase_ = foam::meshCaseDirectory(dict_, s.caseDir);
+        meshCase_ = foam::meshCaseDirectory(dict_, s.caseDir).lexically_normal();
         std::vector<word> valid;
         for (const auto& ph : s.model.phases) valid.push_back(ph.name);
         const std::vector<word> chosen = phases_.empty() ? valid : phases_;
@@ -271,8 +271,19 @@ void meshProjection::sample(const runState& s)
     }
     Pstream::everyRank([&]()
     {
-        for (const auto& f : scalars) foam::checkTarget(meshCase_ / time / f.name, "volScalarField");
-        for (const auto& f : vectors) foam::checkTarget(meshCase_ / time / f.name, "volVectorField");
+        auto check = [&](const std::string& field, const std::string& className)
+        {
+            const fs::path file = meshCase_ / time / field;
+            std::error_code ec;
+            if (!fs::exists(file, ec) || foam::fileClass(file) == className) return;
+            const word key = dict_.found("fieldSuffix") ? "fieldSuffix" : "type";
+            fatalIOError(msg() << "Cannot write the " << className << " " << file.string() << ": a file of class "
+                         << foam::fileClass(file) << " is there already (another field of that name). Set "
+                         "fieldSuffix (e.g. SPH) so that the projected fields have names of their own, or remove "
+                         "the file", dict_.location(key), dict_.scopedKey(key), {}, fn);
+        };
+        for (const auto& f : scalars) check(f.name, "volScalarField");
+        for (const auto& f : vectors) check(f.name, "volVectorField");
         for (const foam::polyPatch& p : mesh_->boundary()) foam::patchFieldEntry(*mesh_, p, "0");
     });
     if (Pstream::master())
