@@ -118,7 +118,7 @@ try
             {
                 Pstream::barrier();
                 t0 = now();
-                s = projectParticles(pm, model, P, slot, 1, method, weighted);
+                s = projectParticles(pm, model, P, slot, 1, method, projectionRequest{true, true, weighted});
                 Pstream::barrier();
                 const double t = now() - t0;
                 best = std::min(best, t);

@@ -46,22 +46,27 @@ scalar omegaScale(scalar count, scalar weightSum) { return weightSum > 0 ? count
 } // namespace
 
 
+namespace
+{
+
+//- sum += f x (sizes from the first; an empty x: a sum not asked for)
+template<class T>
+void accumulate(std::vector<T>& sum, const std::vector<T>& x, scalar f = 1)
+{
+    if (sum.empty()) sum.assign(x.size(), T());
+    for (std::size_t i = 0; i < x.size(); ++i) sum[i] += f*x[i];
+}
+
+} // namespace
+
+
 void meshProjection::meanSums::add(const projectionSums& s, scalar time)
 {
-    const std::size_t nS = s.V.size();
-    if (K == 0)
-    {
-        V.assign(nS, 0); N.assign(nS, 0); M.assign(nS, 0); wV.assign(nS, 0); wN.assign(nS, 0); wM.assign(nS, 0);
-        MU.assign(nS, Vec3()); wMU.assign(nS, Vec3());
-    }
+    accumulate(V, s.V); accumulate(N, s.n); accumulate(M, s.M); accumulate(MU, s.MU);
     auto addWeighted = [&](const projectionSums& x, scalar dt)
     {
-        for (std::size_t i = 0; i < nS; ++i)
-        {
-            wV[i] += dt*x.wV[i]; wN[i] += dt*x.wn[i]; wM[i] += dt*x.wM[i]; wMU[i] += dt*x.wMU[i];
-        }
+        accumulate(wV, x.wV, dt); accumulate(wN, x.wn, dt); accumulate(wM, x.wM, dt); accumulate(wMU, x.wMU, dt);
     };
-    for (std::size_t i = 0; i < nS; ++i) { V[i] += s.V[i]; N[i] += s.n[i]; M[i] += s.M[i]; MU[i] += s.MU[i]; }
     if (K == 0)
     {
         // the first sample's dt is the second's: wait for it
@@ -197,27 +202,41 @@ void meshProjection::meanFields(std::size_t k, std::vector<scalar>& alpha, std::
     const auto& measure = pm_->measure();
     const auto& L = pm_->cellLength();
     const meanSums& m = mean_;
-    // the first sample alone: its weighted sums with dt = 1 (a constant dt cancels)
-    const std::vector<scalar>& wV = m.pending ? m.first.wV : m.wV;
-    const std::vector<scalar>& wN = m.pending ? m.first.wn : m.wN;
-    const std::vector<scalar>& wM = m.pending ? m.first.wM : m.wM;
-    const std::vector<Vec3>& wMU = m.pending ? m.first.wMU : m.wMU;
-    scalar count = 0, weight = 0;
-    for (std::size_t c = 0; c < nC; ++c)
-    {
-        count += m.N[k*nC + c];
-        weight += wN[k*nC + c]/L[c];
-    }
-    const scalar C = omegaScale(count, weight);
     const scalar K = scalar(m.K);
-    alpha.assign(nC, 0); alphaW.assign(nC, 0); U.assign(nC, Vec3()); UW.assign(nC, Vec3());
-    for (std::size_t c = 0; c < nC; ++c)
+    // the first sample alone: its weighted sums with dt = 1 (a constant dt cancels)
+    const projectionSums* p = m.pending ? &m.first : nullptr;
+    if (alpha_)
     {
-        const std::size_t i = k*nC + c;
-        alpha[c] = volumeFraction(m.V[i], measure[c], method_)/K;
-        alphaW[c] = C > 0 ? volumeFraction(C*wV[i]/L[c], measure[c], method_)/K : alpha[c];
-        U[c] = massMean(m.MU[i], m.M[i]);
-        UW[c] = wM[i] > 0 ? massMean(wMU[i], wM[i]) : U[c];
+        const std::vector<scalar>& wV = p ? p->wV : m.wV;
+        const std::vector<scalar>& wN = p ? p->wn : m.wN;
+        scalar count = 0, weight = 0;
+        for (std::size_t c = 0; c < nC; ++c)
+        {
+            count += m.N[k*nC + c];
+            weight += wN[k*nC + c]/L[c];
+        }
+        const scalar C = omegaScale(count, weight);
+        alpha.assign(nC, 0);
+        alphaW.assign(nC, 0);
+        for (std::size_t c = 0; c < nC; ++c)
+        {
+            const std::size_t i = k*nC + c;
+            alpha[c] = volumeFraction(m.V[i], measure[c], method_)/K;
+            alphaW[c] = C > 0 ? volumeFraction(C*wV[i]/L[c], measure[c], method_)/K : alpha[c];
+        }
+    }
+    if (U_)
+    {
+        const std::vector<scalar>& wM = p ? p->wM : m.wM;
+        const std::vector<Vec3>& wMU = p ? p->wMU : m.wMU;
+        U.assign(nC, Vec3());
+        UW.assign(nC, Vec3());
+        for (std::size_t c = 0; c < nC; ++c)
+        {
+            const std::size_t i = k*nC + c;
+            U[c] = massMean(m.MU[i], m.M[i]);
+            UW[c] = wM[i] > 0 ? massMean(wMU[i], wM[i]) : U[c];
+        }
     }
 }
 
@@ -225,7 +244,7 @@ void meshProjection::sample(const runState& s)
 {
     const bool inWindow = inMeanWindow(s.time);
     const projectionSums sums = projectParticles(*pm_, s.model, s.P, phaseSlot_, int(slotPhase_.size()), method_,
-                                                 inWindow);
+                                                 projectionRequest{alpha_, U_, inWindow});
     if (inWindow) mean_.add(sums, s.time);
     const bool writeMeans = means_ && mean_.K > 0;
     const std::string time = timeNameOf(s.caseDir, s.time);

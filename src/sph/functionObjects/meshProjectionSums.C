@@ -34,8 +34,9 @@ struct particleTerm
 struct particleValues
 {
     Vec3 u;                     // velocity in the mesh's frame
-    scalar V, m, speed;
+    scalar V = 0, m = 0, speed = 0;
 
+    particleValues() = default;
     particleValues(const projectionMesh& pm, const particleFields& P, std::size_t i)
     {
         const Vec3 x(P.x[i], P.y[i], P.z[i]), u0(P.ux[i], P.uy[i], P.uz[i]);
@@ -46,35 +47,42 @@ struct particleValues
     }
 };
 
-//- The exact sums of one set (plain or weighted) of quantities
+//- The exact sums of one set (plain or weighted) of quantities; those not asked
+//  for have no slots (and cost nothing)
 struct exactSet
 {
+    bool volume, count, momentum;
     exactSums V, n, M, MU;      // MU: three slots per cell (x, y, z)
 
-    exactSet(std::size_t nS, scalar bV, scalar bN, scalar bM, scalar bMU)
-        : V(nS, bV), n(nS, bN), M(nS, bM), MU(3*nS, bMU) {}
+    exactSet(const projectionRequest& r, bool weighted, std::size_t nS, scalar bV, scalar bN, scalar bM, scalar bMU)
+        : volume(r.alpha), count(r.alpha && (weighted || r.means)), momentum(r.U),
+          V(volume ? nS : 0, bV), n(count ? nS : 0, bN), M(momentum ? nS : 0, bM), MU(momentum ? 3*nS : 0, bMU) {}
 
     //- Contribution f of particle t to slot s, scaled by w (1, or |u| for Eq. 22)
     void add(std::size_t s, scalar f, const particleValues& t, scalar w)
     {
         const scalar fw = f*w;
-        V.add(s, fw*t.V);
-        n.add(s, fw);
-        M.add(s, fw*t.m);
-        MU.add(3*s, fw*t.m*t.u.x);
-        MU.add(3*s + 1, fw*t.m*t.u.y);
-        MU.add(3*s + 2, fw*t.m*t.u.z);
+        if (volume) V.add(s, fw*t.V);
+        if (count) n.add(s, fw);
+        if (momentum)
+        {
+            M.add(s, fw*t.m);
+            MU.add(3*s, fw*t.m*t.u.x);
+            MU.add(3*s + 1, fw*t.m*t.u.y);
+            MU.add(3*s + 2, fw*t.m*t.u.z);
+        }
     }
 
     void reduce() { V.reduce(); n.reduce(); M.reduce(); MU.reduce(); }
 
     void values(std::vector<scalar>& v, std::vector<scalar>& nn, std::vector<scalar>& m, std::vector<Vec3>& mu) const
     {
-        const std::size_t nS = V.size();
-        v.resize(nS); nn.resize(nS); m.resize(nS); mu.resize(nS);
-        for (std::size_t s = 0; s < nS; ++s)
+        v.resize(V.size()); nn.resize(n.size()); m.resize(M.size()); mu.resize(M.size());
+        for (std::size_t s = 0; s < V.size(); ++s) v[s] = V.value(s);
+        for (std::size_t s = 0; s < n.size(); ++s) nn[s] = n.value(s);
+        for (std::size_t s = 0; s < M.size(); ++s)
         {
-            v[s] = V.value(s); nn[s] = n.value(s); m[s] = M.value(s);
+            m[s] = M.value(s);
             mu[s] = Vec3(MU.value(3*s), MU.value(3*s + 1), MU.value(3*s + 2));
         }
     }
@@ -99,11 +107,14 @@ struct termBounds
         Pstream::reduceMax(b);
         V = b[0]; m = b[1]; mu = b[2]; speed = b[3];
     }
-    exactSet plain(std::size_t nS, scalar fMax) const { return exactSet(nS, fMax*V, fMax, fMax*m, fMax*mu); }
-    exactSet weighted(std::size_t nS, scalar fMax) const
+    exactSet plain(const projectionRequest& r, std::size_t nS, scalar fMax) const
+    {
+        return exactSet(r, false, nS, fMax*V, fMax, fMax*m, fMax*mu);
+    }
+    exactSet weighted(const projectionRequest& r, std::size_t nS, scalar fMax) const
     {
         const scalar w = fMax*speed;
-        return exactSet(nS, w*V, w, w*m, w*mu);
+        return exactSet(r, true, nS, w*V, w, w*m, w*mu);
     }
 };
 
@@ -139,23 +150,34 @@ void deposit(const projectionMesh& pm, const particleFields& P, const std::vecto
     }
 }
 
-//- The particles binned on a grid of spacing >= the kernel's support, for the
-//  gather over each cell centre's neighbourhood
+//- A particle's values as the kernel gather adds them, stored in bin order
+struct binnedParticle
+{
+    particleValues v;
+    std::int32_t slot;
+};
+
+//- The particles binned on a grid of spacing >= half the kernel's support (fewer
+//  candidates per cell centre than bins of the support), copied in bin order so
+//  that a cell's neighbours are contiguous in memory (positions apart: the
+//  distance test reads only them)
 struct particleBins
 {
     Vec3 lo;
     scalar inv = 1;
     std::int64_t n[3] = {1, 1, 1};
     std::vector<std::int64_t> start;
-    std::vector<std::uint32_t> order;
+    std::vector<Vec3> x;
+    std::vector<binnedParticle> sorted;
 
-    particleBins(const std::vector<particleTerm>& T, scalar R, int dim)
+    particleBins(const projectionMesh& pm, const particleFields& P, const std::vector<particleTerm>& T, scalar R,
+                 int dim)
     {
         Vec3 hi(-1e300, -1e300, -1e300);
         lo = Vec3(1e300, 1e300, 1e300);
         for (const auto& t : T)
             for (int d = 0; d < dim; ++d) { lo[d] = std::min(lo[d], t.x[d]); hi[d] = std::max(hi[d], t.x[d]); }
-        scalar b = R;
+        scalar b = 0.5*R;
         // no more bins than a few per particle (a sparse spray in a big box)
         for (;;)
         {
@@ -177,9 +199,15 @@ struct particleBins
             ++start[std::size_t(bin[i]) + 1];
         }
         for (std::size_t k = 0; k < nB; ++k) start[k + 1] += start[k];
-        order.resize(T.size());
         std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
-        for (std::size_t i = 0; i < T.size(); ++i) order[std::size_t(fill[std::size_t(bin[i])]++)] = std::uint32_t(i);
+        x.resize(T.size());
+        sorted.resize(T.size(), binnedParticle{particleValues(), 0});
+        for (std::size_t i = 0; i < T.size(); ++i)
+        {
+            const std::size_t j = std::size_t(fill[std::size_t(bin[i])]++);
+            x[j] = T[i].x;
+            sorted[j] = {particleValues(pm, P, T[i].i), T[i].slot};
+        }
     }
 };
 
@@ -190,7 +218,7 @@ void kernelSums(const projectionMesh& pm, const sphModel& model, const particleF
                 const std::vector<particleTerm>& T, exactSet& plain, exactSet* weighted)
 {
     const boundKernel<K, D> W(model.h);
-    const particleBins bins(T, W.R, D);
+    const particleBins bins(pm, P, T, W.R, D);
     const auto& centres = pm.mesh().cellCentres();
     const std::int64_t nC = pm.nCells();
     #pragma omp parallel for schedule(dynamic, 256)
@@ -206,24 +234,39 @@ void kernelSums(const projectionMesh& pm, const sphModel& model, const particleF
             empty = empty || k0[d] > k1[d];
         }
         if (empty) continue;
+        const scalar b = 1/bins.inv;
+        // the gap between xc and bin k's interval in direction d (0 inside)
+        auto gap = [&](int d, std::int64_t k)
+        {
+            const scalar a = bins.lo[d] + scalar(k)*b;
+            return std::max({a - xc[d], xc[d] - (a + b), scalar(0)});
+        };
         for (std::int64_t kz = k0[2]; kz <= k1[2]; ++kz)
             for (std::int64_t ky = k0[1]; ky <= k1[1]; ++ky)
-                for (std::int64_t kx = k0[0]; kx <= k1[0]; ++kx)
+            {
+                // a row of bins is contiguous in the sorted particles; only the part
+                // of it within the support's sphere (circle) is visited
+                const scalar gy = gap(1, ky), gz = D == 3 ? gap(2, kz) : 0;
+                const scalar rem = W.R2 - gy*gy - gz*gz;
+                if (rem < 0) continue;
+                const scalar xr = std::sqrt(rem);
+                const std::int64_t a0 = std::max(k0[0], std::int64_t(std::floor((xc.x - xr - bins.lo.x)*bins.inv)));
+                const std::int64_t a1 = std::min(k1[0], std::int64_t(std::floor((xc.x + xr - bins.lo.x)*bins.inv)));
+                if (a0 > a1) continue;
+                const std::size_t row = std::size_t((kz*bins.n[1] + ky)*bins.n[0]);
+                for (std::int64_t j = bins.start[row + std::size_t(a0)]; j < bins.start[row + std::size_t(a1) + 1]; ++j)
                 {
-                    const std::size_t b = std::size_t((kz*bins.n[1] + ky)*bins.n[0] + kx);
-                    for (std::int64_t j = bins.start[b]; j < bins.start[b + 1]; ++j)
-                    {
-                        const particleTerm& t = T[bins.order[std::size_t(j)]];
-                        scalar r2 = 0;
-                        for (int d = 0; d < D; ++d) r2 += (xc[d] - t.x[d])*(xc[d] - t.x[d]);
-                        if (r2 >= W.R2) continue;
-                        const scalar f = W.W(std::sqrt(r2));
-                        const std::size_t s = std::size_t(t.slot)*std::size_t(nC) + std::size_t(c);
-                        const particleValues v(pm, P, t.i);
-                        plain.add(s, f, v, 1);
-                        if (weighted) weighted->add(s, f, v, v.speed);
-                    }
+                    const Vec3& xp = bins.x[std::size_t(j)];
+                    scalar r2 = 0;
+                    for (int d = 0; d < D; ++d) r2 += (xc[d] - xp[d])*(xc[d] - xp[d]);
+                    if (r2 >= W.R2) continue;
+                    const binnedParticle& t = bins.sorted[std::size_t(j)];
+                    const scalar f = W.W(std::sqrt(r2));
+                    const std::size_t s = std::size_t(t.slot)*std::size_t(nC) + std::size_t(c);
+                    plain.add(s, f, t.v, 1);
+                    if (weighted) weighted->add(s, f, t.v, t.v.speed);
                 }
+            }
     }
 }
 
@@ -286,7 +329,7 @@ bool projectionMesh::inBox(const Vec3& p) const
 
 projectionSums projectParticles(const projectionMesh& pm, const sphModel& model, const particleFields& P,
                                 const std::vector<int>& phaseSlot, int nSlotPhases, projectionMethod method,
-                                bool weighted)
+                                const projectionRequest& request)
 {
     const std::vector<particleTerm> T = selectParticles(pm, P, phaseSlot);
     const termBounds b(pm, P, T);
@@ -298,9 +341,9 @@ projectionSums projectParticles(const projectionMesh& pm, const sphModel& model,
             using K = decltype(k);
             return model.dim == 2 ? boundKernel<K, 2>(model.h).W0() : boundKernel<K, 3>(model.h).W0();
         });
-    exactSet plain = b.plain(nS, fMax);
+    exactSet plain = b.plain(request, nS, fMax);
     std::unique_ptr<exactSet> w;
-    if (weighted) w = std::make_unique<exactSet>(b.weighted(nS, fMax));
+    if (request.means) w = std::make_unique<exactSet>(b.weighted(request, nS, fMax));
     projectionSums out;
     if (method == projectionMethod::deposit) deposit(pm, P, T, plain, w.get(), out.nOutside);
     else

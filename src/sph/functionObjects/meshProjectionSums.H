@@ -26,11 +26,13 @@ Description
         n  = sum f         (deposit: the number of particles)
         M  = sum f m_p,    MU = sum f m_p u_p
     and, when the means need them, the same sums weighted by |u_p| (Eq. 22's
-    weight before its normalisation: wV, wn, wM, wMU). The contribution is
+    weight before its normalisation: wV, wn, wM, wMU); only the sums of the
+    fields asked for (projectionRequest). The contribution is
         deposit   f = 1 in the cell that holds the particle, 0 elsewhere
         kernel    f = W(x_c - x_p, h), the model's kernel at the cell centre
-                  (planar only: the particles' bins are searched around each
-                  cell centre; a cell's sums are then added by one thread)
+                  (planar only: the particles, binned and copied in bin
+                  order, are searched around each cell centre; a cell's sums
+                  are then added by one thread)
     Every sum goes through exactSums bounded by an exact reduceMax of its
     terms, so the sums are the same, bit for bit, on any number of ranks and
     threads, in any particle order.
@@ -95,10 +97,18 @@ struct projectionSums
 
 enum class projectionMethod { deposit, kernel };
 
+//- The sums a projection needs: alpha (V; with the means n too), U (M, MU), the
+//  means (n, and the |u|-weighted sums of the fields asked for). Those not
+//  needed are left empty.
+struct projectionRequest
+{
+    bool alpha = true, U = true, means = false;
+};
+
 //- Project the fluid particles of the phases phaseSlot maps to a slot (>= 0) onto
-//  the mesh; weighted: also the |u|-weighted sums. Collective (exact reductions).
+//  the mesh. Collective (exact reductions).
 projectionSums projectParticles(const projectionMesh& pm, const sphModel& model, const particleFields& P,
                                 const std::vector<int>& phaseSlot, int nSlotPhases, projectionMethod method,
-                                bool weighted);
+                                const projectionRequest& request);
 
 } // namespace sph
