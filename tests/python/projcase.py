@@ -38,7 +38,7 @@ def block_mesh(case: Path, lo, hi, cells, patches: dict[str, str], types: dict[s
                ascii: bool = True) -> Path:
     """One hex block [lo, hi] with `cells` (nx ny nz), meshed by blockMesh. `patches` maps a patch name
     to the faces it takes (space-separated keys of FACES); `types` a patch name to its type (wall when
-    not given). A case with controlDict, fvSchemes and fvSolution, so that postProcess runs on it."""
+    not given; more entries may follow, e.g. "cyclic; neighbourPatch right"). A case with controlDict, fvSchemes and fvSolution, so that postProcess runs on it."""
     case.mkdir(parents=True, exist_ok=True)
     shutil.copytree(SKEWED, case / "system", dirs_exist_ok=True)
     cd = case / "system" / "controlDict"

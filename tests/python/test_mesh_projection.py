@@ -12,7 +12,8 @@ run through sphFoam -postProcess), on a blockMesh mesh aligned with the particle
   - an axisymmetric cylinder on a polar lattice (particle volumes r dr dtheta dz): alpha = 1 in
     the crowns it fills, the swirl and axial velocity in (u_r, u_z, u_theta).
 On a short dam break run (in-run): -postProcess rewrites the same files byte for byte, and 2 and 3
-ranks write the same files as 1.
+ranks write the same files as 1. Read back: foamDictionary, postProcess -func 'mag(U...)' (also on
+cyclic and symmetry patches), foamlib's FoamFieldFile, pyvista's OpenFOAMReader.
 """
 
 from __future__ import annotations
@@ -297,3 +298,30 @@ def read_openfoam_scalar(path: Path) -> np.ndarray:
         return np.full(NX*NY, float(body.split()[1]))
     values = body.split("(", 1)[1].rsplit(")", 1)[0].split()
     return np.array([float(v) for v in values])
+
+
+@pytest.mark.parametrize("sides", ["cyclic", "symmetry"])
+def test_constraint_patches_read_back(tmp_path, base, sides):
+    """Fields on a mesh whose left and right patches are a cyclic pair or symmetry: their entries
+    take the patch's type, and OpenFOAM's postProcess evaluates mag(U.water) on them."""
+    case, _ = base
+    c = tmp_path / "case"
+    shutil.copytree(case, c)
+    types = ({"left": "cyclic; neighbourPatch right", "right": "cyclic; neighbourPatch left"} if sides == "cyclic"
+             else {"left": "symmetry", "right": "symmetry"})
+    mesh = block_mesh(tmp_path / "mesh", (0, 0, -DX/2), (NX*CX, NY*CY, DX/2), (NX, NY, 1),
+                      {"left": "xmin", "right": "xmax", "walls": "ymin ymax", "frontAndBack": "zmin zmax"},
+                      {**types, "frontAndBack": "empty"})
+    pts = block()
+    n = len(pts)
+    rewrite_particles(c / "0" / "particles.hdf", c / "0" / "particles.hdf", pts, U=np.tile([0.3, -0.4, 0], (n, 1)),
+                      mass=np.full(n, RHO*DX*DX), rho=np.full(n, RHO))
+    set_functions(c, '    project { type meshProjection; meshCase "../mesh"; }')
+    run("sphFoam", c, "-postProcess")
+    for side in ("left", "right"):
+        proc = foam_tool("foamDictionary", mesh, "-entry", f"boundaryField.{side}.type", "-value", "0/U.water")
+        assert proc.stdout.strip().splitlines()[-1] == sides
+    foam_tool("postProcess", mesh, "-func", "mag(U.water)", "-time", "0")
+    mag = read_openfoam_scalar(mesh / "0" / "mag(U.water)")
+    np.testing.assert_allclose(mag, np.linalg.norm(read_field(mesh / "0" / "U.water"), axis=1), rtol=1e-5, atol=1e-12)
+    assert set(np.round(mag, 6)) == {0, 0.5}
