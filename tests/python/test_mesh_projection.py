@@ -206,7 +206,7 @@ RUN_FUNCTIONS = """
     smooth  { type meshProjection; meshCase "../mesh"; method kernel; fieldSuffix K; }"""
 
 
-def short_run(tmp: Path, base, np_: int = 1) -> tuple[Path, Path]:
+def short_run(tmp: Path, base, np_: int = 1, threads: int = 1) -> tuple[Path, Path]:
     case, mesh = new_case(tmp, base, RUN_FUNCTIONS)
     cd = case / "system" / "controlDict"
     cd.write_text(cd.read_text().replace("endTime         0.1727;", "endTime         0.0075;"))
@@ -214,9 +214,9 @@ def short_run(tmp: Path, base, np_: int = 1) -> tuple[Path, Path]:
     dp.write_text(dp.read_text().replace("numberOfSubdomains 2;", f"numberOfSubdomains {np_};")
                   .replace("n           (2 1 1);", f"n           ({np_} 1 1);"))
     if np_ == 1:
-        run("sphFoam", case)
+        run("sphFoam", case, threads=threads)
     else:
-        run_parallel("sphFoam", case, np_)
+        run_parallel("sphFoam", case, np_, threads=threads)
     return case, mesh
 
 
@@ -253,14 +253,14 @@ def test_postprocess_reproduces_the_run(tmp_path, serial_run):
     assert not bad, f"-postProcess differs from the run in {bad}"
 
 
-@pytest.mark.parametrize("nprocs", [2, 3])
-def test_ranks_write_the_same_files(tmp_path, base, serial_run, nprocs):
+@pytest.mark.parametrize("nprocs,threads", [(2, 1), (3, 1), (1, 2)], ids=["2ranks", "3ranks", "2threads"])
+def test_ranks_write_the_same_files(tmp_path, base, serial_run, nprocs, threads):
     ref = field_files(serial_run[1])
-    _, mesh = short_run(tmp_path, base, nprocs)
+    _, mesh = short_run(tmp_path, base, nprocs, threads)
     got = field_files(mesh)
     assert sorted(got) == sorted(ref)
     bad = [k for k in ref if not filecmp.cmp(ref[k], got[k], shallow=False)]
-    assert not bad, f"{nprocs} ranks differ from 1 in {bad}"
+    assert not bad, f"{nprocs} ranks x {threads} threads differ from 1 x 1 in {bad}"
 
 
 def test_openfoam_reads_the_fields(serial_run):
@@ -325,3 +325,22 @@ def test_constraint_patches_read_back(tmp_path, base, sides):
     mag = read_openfoam_scalar(mesh / "0" / "mag(U.water)")
     np.testing.assert_allclose(mag, np.linalg.norm(read_field(mesh / "0" / "U.water"), axis=1), rtol=1e-5, atol=1e-12)
     assert set(np.round(mag, 6)) == {0, 0.5}
+
+
+def test_restart_starts_the_means_again(tmp_path, serial_run):
+    """A run restarted at 0.0075 (its latest time) to 0.01: its means cover its own samples only,
+    0.0075 and 0.01 (documented in meshProjection.H); the instantaneous fields of 0.0075 are the
+    same as the first run's."""
+    case, mesh = serial_run
+    c, m = tmp_path / "case", tmp_path / "mesh"
+    shutil.copytree(case, c)
+    shutil.copytree(mesh, m)
+    before = (m / "0.0075" / "alpha.waterSPH").read_bytes()
+    cd = c / "system" / "controlDict"
+    cd.write_text(cd.read_text().replace("endTime         0.0075;", "endTime         0.01;"))
+    out = run("sphFoam", c)
+    assert "from this run's samples on (time 0.0075)" in out
+    assert (m / "0.0075" / "alpha.waterSPH").read_bytes() == before
+    a0, a1 = read_field(m / "0.0075" / "alpha.waterSPH"), read_field(m / "0.01" / "alpha.waterSPH")
+    np.testing.assert_array_equal(read_field(m / "0.0075" / "alpha.waterSPHMean"), a0)
+    np.testing.assert_allclose(read_field(m / "0.01" / "alpha.waterSPHMean"), (a0 + a1)/2, rtol=1e-14, atol=1e-15)
