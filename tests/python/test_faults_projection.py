@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from faults import assert_unchanged, expect_fatal, run_app, run_parallel_app, snapshot
-from projcase import dambreak_with_mesh, new_case
+from projcase import DX, GRID, PATCHES, TYPES, block_mesh, dambreak_with_mesh, new_case
 
 pytestmark = pytest.mark.skipif(shutil.which("blockMesh") is None, reason="OpenFOAM blockMesh not available")
 
@@ -41,6 +41,10 @@ def unknown_patch_type(case: Path, mesh: Path) -> None:
     b.write_text(b.read_text().replace("symmetryPlane", "fancyCoupled"))
 
 
+def two_cells_thick(case: Path, mesh: Path) -> None:
+    block_mesh(mesh, (0, 0, -DX/2), (GRID[0]*4*DX, GRID[1]*3*DX, DX/2), (*GRID, 2), PATCHES, TYPES)
+
+
 # (id, entries of the function object, change to the cases, what the message names)
 FAULTS = [
     ("meshCase-missing", 'type meshProjection; meshCase "../nowhere";', None, ("meshCase", "nowhere", "controlDict")),
@@ -56,6 +60,7 @@ FAULTS = [
     ("axis-zero", GOOD + " axisymmetric { axis (0 0 0); }", None, ("axis",)),
     ("mean-reversed", GOOD + " mean { timeStart 1; timeEnd 0.5; }", None, ("timeEnd", "timeStart")),
     ("entry-unknown", GOOD + " fieldSufix SPH;", None, ("fieldSufix", "fieldSuffix")),
+    ("2D-case-on-thick-mesh", GOOD, two_cells_thick, ("one cell thick", "meshCase")),
     ("patch-type-unknown", GOOD, unknown_patch_type, ("fancyCoupled", "mesh/constant/polyMesh/boundary")),
 ]
 

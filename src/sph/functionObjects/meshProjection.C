@@ -166,6 +166,12 @@ void meshProjection::start(const runState& s)
                          dict_.location("axisymmetric"), dict_.scopedKey("axisymmetric"), {}, fn);
         mesh_ = std::make_unique<foam::polyMesh>(meshCase_);
         pm_ = std::make_unique<projectionMesh>(*mesh_, s.model.dim, axisymmetric_, origin_, axis_);
+        const word key = dict_.found("meshCase") ? "meshCase" : "type";
+        if ((axisymmetric_ || s.model.dim == 2) && !pm_->oneCellThick())
+            fatalIOError(msg() << "The mesh of " << meshCase_.string() << " is not one cell thick in z: "
+                         << (axisymmetric_ ? "the axisymmetric projection" : "a 2D case") << " projects onto a "
+                         "planar mesh (blockMesh with one cell in z, front and back empty)",
+                         dict_.location(key), dict_.scopedKey(key), {}, fn);
         if (axisymmetric_)
             for (const Vec3& c : mesh_->cellCentres())
                 if (c.x < 0)

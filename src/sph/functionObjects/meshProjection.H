@@ -66,10 +66,14 @@ Description
     x = r >= 0, y = z (meshProjectionSums.H); V_c is the crown volume
     2 pi r_c A_c, and U = (u_r, u_z, u_theta). Deposit only.
 
+    2D cases and the axisymmetric mode need a mesh one cell thick in z (every
+    point on its front or back plane): anything else is a FOAM FATAL.
+
     Parallel: the mesh is read on every rank, each rank sums its particles,
     every sum is exact (exactSums), so the files are the same bit for bit on any
-    number of ranks; the master writes. Particles outside the mesh are counted
-    and reported in the log line of each write (not an error).
+    number of ranks and threads; the master writes. Particles outside the mesh
+    (kernel: outside its bounding box) are counted and reported in the log line
+    of each write (not an error).
 
     Every target is checked before the first file of a time is written (an
     existing file of the same name with another class is a FOAM FATAL), and each

@@ -327,6 +327,14 @@ bool projectionMesh::inBox(const Vec3& p) const
     return true;
 }
 
+bool projectionMesh::oneCellThick() const
+{
+    const scalar tol = 1e-9*std::max(thickness_, 1e-300);
+    for (const Vec3& p : mesh_.points())
+        if (std::abs(p.z - lo_.z) > tol && std::abs(p.z - hi_.z) > tol) return false;
+    return true;
+}
+
 projectionSums projectParticles(const projectionMesh& pm, const sphModel& model, const particleFields& P,
                                 const std::vector<int>& phaseSlot, int nSlotPhases, projectionMethod method,
                                 const projectionRequest& request)

@@ -72,6 +72,8 @@ public:
     scalar thickness() const { return thickness_; }
     //- Is a mesh point inside the mesh's bounding box?
     bool inBox(const Vec3& p) const;
+    //- Is every point of the mesh on its front or back plane (one cell thick in z)?
+    bool oneCellThick() const;
 
 private:
     const foam::polyMesh& mesh_;
