@@ -57,6 +57,8 @@ struct exactSet
     exactSet(const projectionRequest& r, bool weighted, std::size_t nS, scalar bV, scalar bN, scalar bM, scalar bMU)
         : volume(r.alpha), count(r.alpha && (weighted || r.means)), momentum(r.U),
           V(volume ? nS : 0, bV), n(count ? nS : 0, bN), M(momentum ? nS : 0, bM), MU(momentum ? 3*nS : 0, bMU) {}
+    exactSet(bool v, bool c, bool m, exactSums&& V_, exactSums&& n_, exactSums&& M_, exactSums&& MU_)
+        : volume(v), count(c), momentum(m), V(std::move(V_)), n(std::move(n_)), M(std::move(M_)), MU(std::move(MU_)) {}
 
     //- Contribution f of particle t to slot s, scaled by w (1, or |u| for Eq. 22)
     void add(std::size_t s, scalar f, const particleValues& t, scalar w)
@@ -74,6 +76,11 @@ struct exactSet
     }
 
     void reduce() { V.reduce(); n.reduce(); M.reduce(); MU.reduce(); }
+
+    //- A thread's zero copy, and its sums added back (integers: any order gives the same)
+    exactSet emptyCopy() const { return exactSet(volume, count, momentum, V.emptyCopy(), n.emptyCopy(),
+                                                 M.emptyCopy(), MU.emptyCopy()); }
+    void add(const exactSet& o) { V.add(o.V); n.add(o.n); M.add(o.M); MU.add(o.MU); }
 
     void values(std::vector<scalar>& v, std::vector<scalar>& nn, std::vector<scalar>& m, std::vector<Vec3>& mu) const
     {
@@ -140,14 +147,38 @@ void deposit(const projectionMesh& pm, const particleFields& P, const std::vecto
     for (std::size_t i = 0; i < T.size(); ++i) pts[i] = T[i].x;
     const std::vector<label> cell = pm.locator().findCells(pts);
     const std::size_t nC = std::size_t(pm.nCells());
-    for (std::size_t i = 0; i < T.size(); ++i)
+    auto addRange = [&](exactSet& p, exactSet* w, std::size_t i0, std::size_t i1)
     {
-        if (cell[i] < 0) { ++nOutside; continue; }
-        const std::size_t s = std::size_t(T[i].slot)*nC + std::size_t(cell[i]);
-        const particleValues v(pm, P, T[i].i);
-        plain.add(s, 1, v, 1);
-        if (weighted) weighted->add(s, 1, v, v.speed);
+        long long outside = 0;
+        for (std::size_t i = i0; i < i1; ++i)
+        {
+            if (cell[i] < 0) { ++outside; continue; }
+            const std::size_t s = std::size_t(T[i].slot)*nC + std::size_t(cell[i]);
+            const particleValues v(pm, P, T[i].i);
+            p.add(s, 1, v, 1);
+            if (w) w->add(s, 1, v, v.speed);
+        }
+        return outside;
+    };
+    const int nThreads = omp_get_max_threads();
+    if (nThreads == 1) { nOutside += addRange(plain, weighted, 0, T.size()); return; }
+    // each thread into its own copy of the sums (a cell's particles are anywhere
+    // in the list), added together at the end
+    long long outside = 0;
+    #pragma omp parallel num_threads(nThreads) reduction(+:outside)
+    {
+        exactSet p = plain.emptyCopy();
+        std::unique_ptr<exactSet> w;
+        if (weighted) w = std::make_unique<exactSet>(weighted->emptyCopy());
+        const std::size_t t = std::size_t(omp_get_thread_num()), nt = std::size_t(omp_get_num_threads());
+        outside += addRange(p, w.get(), T.size()*t/nt, T.size()*(t + 1)/nt);
+        #pragma omp critical(projectionDeposit)
+        {
+            plain.add(p);
+            if (w) weighted->add(*w);
+        }
     }
+    nOutside += outside;
 }
 
 //- A particle's values as the kernel gather adds them, stored in bin order
