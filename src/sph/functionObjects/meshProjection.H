@@ -102,7 +102,7 @@ Usage (system/controlDict)
     | fields        | subset of (alpha U)                                 | (alpha U)      |
     | method        | deposit (Eq. 21) or kernel (W at cell centres)      | deposit        |
     | fieldSuffix   | appended to every field name                        | ""             |
-    | mean          | { timeStart; timeEnd; }: the running means          | none           |
+    | mean          | { timeStart (0); timeEnd (no end) }: running means  | none           |
     | axisymmetric  | { origin; axis; }: (r, z) projection, crown volumes | none (planar)  |
     | writeControl  | writeTime, timeStep or runTime                      | writeTime      |
     | writeInterval | steps or seconds between writes                     | 1              |
