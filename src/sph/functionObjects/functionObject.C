@@ -1,5 +1,6 @@
 #include "functionObject.H"
 #include "error.H"
+#include "meshProjection.H"
 #include "openBoundaryFlux.H"
 #include "probes.H"
 #include "volumeProbes.H"
@@ -89,7 +90,7 @@ std::ofstream functionObject::openStream(const runState& s, const std::string& f
     return f;
 }
 
-std::vector<word> functionObject::types() { return {"openBoundaryFlux", "probes", "volumeProbes"}; }
+std::vector<word> functionObject::types() { return {"openBoundaryFlux", "probes", "volumeProbes", "meshProjection"}; }
 
 std::unique_ptr<functionObject> functionObject::New(const word& name, const dictionary& d)
 {
@@ -97,6 +98,7 @@ std::unique_ptr<functionObject> functionObject::New(const word& name, const dict
     if (type == "openBoundaryFlux") return std::make_unique<openBoundaryFlux>(name, d);
     if (type == "probes") return std::make_unique<probes>(name, d);
     if (type == "volumeProbes") return std::make_unique<volumeProbes>(name, d);
+    if (type == "meshProjection") return std::make_unique<meshProjection>(name, d);
     fatalIOError("Unknown function object type " + type, d.location("type"), d.scopedKey("type"), types());
 }
 
