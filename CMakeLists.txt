@@ -26,6 +26,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(ZLIB REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)   # MD5 of the droplet keys (libcrypto's EVP)
 
 add_subdirectory(src/core)
 add_subdirectory(src/sph)

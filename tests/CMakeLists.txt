@@ -11,3 +11,7 @@ function(sph_unit_test name)
 endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/unit/CMakeLists.txt)
+
+# Benchmarks (not tests: they print figures)
+add_executable(benchDroplets ${CMAKE_CURRENT_SOURCE_DIR}/bench/benchDroplets.C)
+target_link_libraries(benchDroplets PRIVATE sphModels)

@@ -20,6 +20,11 @@ add_library(sphModels SHARED
     setup/latticeFill.C
     functionObjects/functionObject.C
     functionObjects/openBoundaryFlux.C
+    functionObjects/clusterLabelling.C
+    functionObjects/dropletLabelling.C
+    functionObjects/dropletTableIO.C
+    functionObjects/droplets.C
+    functionObjects/sliceStatistics.C
     parallel/decomposition.C
     parallel/timeSelection.C
     parallel/Pstream.C
@@ -39,7 +44,7 @@ target_include_directories(sphModels PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/functionObjects
     ${CMAKE_CURRENT_SOURCE_DIR}/parallel
 )
-target_link_libraries(sphModels PUBLIC sphCore OpenMP::OpenMP_CXX PkgConfig::HDF5 MPI::MPI_CXX)
+target_link_libraries(sphModels PUBLIC sphCore OpenMP::OpenMP_CXX PkgConfig::HDF5 MPI::MPI_CXX PRIVATE OpenSSL::Crypto)
 
 # sphFoamMesh: OpenFOAM polyMesh reading (ASCII/binary, gzip) and point location
 add_library(sphFoamMesh SHARED

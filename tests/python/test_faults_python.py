@@ -27,8 +27,8 @@ PACKAGE = ROOT / "python" / "sph4foam"
 VALIDATION = ROOT / "tutorials" / "resources" / "validation"
 
 # every module with a command line (test_every_command_line_is_listed keeps this complete)
-MODULES = ["capillaryWave", "channel", "coflow", "damBreak", "droplet", "front", "massflow", "oscillation",
-           "outletReflection", "particles", "poiseuille", "rayleighPlateau", "rayleighTaylor", "runlog",
+MODULES = ["capillaryWave", "channel", "coflow", "damBreak", "droplet", "droplets", "front", "massflow",
+           "oscillation", "outletReflection", "particles", "poiseuille", "rayleighPlateau", "rayleighTaylor", "runlog",
            "robustness", "sameState", "stability"]
 
 TIMES = (0.0, 0.1, 0.2)

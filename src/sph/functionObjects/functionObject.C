@@ -1,6 +1,8 @@
 #include "functionObject.H"
 #include "error.H"
+#include "droplets.H"
 #include "openBoundaryFlux.H"
+#include "sliceStatistics.H"
 #include "Pstream.H"
 #include "runTime.H"
 
@@ -58,12 +60,14 @@ std::ofstream& functionObject::openFile(const runState& s, const std::string& fi
     return file_;
 }
 
-std::vector<word> functionObject::types() { return {"openBoundaryFlux"}; }
+std::vector<word> functionObject::types() { return {"openBoundaryFlux", "droplets", "sliceStatistics"}; }
 
 std::unique_ptr<functionObject> functionObject::New(const word& name, const dictionary& d)
 {
     const word type = d.getWord("type", types());
     if (type == "openBoundaryFlux") return std::make_unique<openBoundaryFlux>(name, d);
+    if (type == "droplets") return std::make_unique<droplets>(name, d);
+    if (type == "sliceStatistics") return std::make_unique<sliceStatistics>(name, d);
     fatalIOError("Unknown function object type " + type, d.location("type"), d.scopedKey("type"), types());
 }
 

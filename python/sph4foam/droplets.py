@@ -1,0 +1,137 @@
+"""Reader for the droplets function object's tables (src/sph/functionObjects/droplets.H).
+
+One HDF5 file per labelled step, ``postProcessing/<name>/<startTime>/droplets_<timeIndex>.h5``,
+n droplets in rows sorted by their smallest particle id::
+
+    time, timeIndex            [1]
+    key                        (n) 32-byte strings: md5 hex of the sorted ids as little-endian int64
+    nParticles                 (n) int64
+    volume, diameter           (n) [m3, m; 2D: m2 per unit depth, m]
+    centre, velocity           (n, 3) mass-weighted
+    sphericity                 (n) volume fraction inside the equivalent sphere (circle) at the centre
+    touches                    (n) uint8, 1: touches the intactLength patch or region
+    offsets (n + 1), ids       CSR: droplet k's ids are ids[offsets[k]:offsets[k+1]]
+    nDismissed, dismissedParticles, intactLength, phase, connectionDistance (in dx),
+    minParticles, dimension, dx [1]
+
+and ``droplets.dat`` (Time timeIndex nDroplets nDismissed dismissedParticles volume
+intactLength), one row per labelled step.
+
+    python -m sph4foam.droplets CASE [--name drops]     # a summary per labelled step
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .common import cli
+from .common.cli import InputError
+
+__all__ = ["DropletTable", "read_droplet_table", "droplet_tables", "read_droplet_series", "droplet_key", "main"]
+
+
+@dataclass
+class DropletTable:
+    time: float
+    time_index: int
+    key: np.ndarray            # (n,) str
+    n_particles: np.ndarray
+    volume: np.ndarray
+    diameter: np.ndarray
+    centre: np.ndarray         # (n, 3)
+    velocity: np.ndarray       # (n, 3)
+    sphericity: np.ndarray
+    touches: np.ndarray
+    offsets: np.ndarray
+    ids: np.ndarray
+    n_dismissed: int
+    dismissed_particles: int
+    intact_length: float
+    phase: str
+    connection_distance: float
+    min_particles: int
+    dimension: int
+    dx: float
+
+    def __len__(self) -> int:
+        return len(self.key)
+
+    def droplet_ids(self, k: int) -> np.ndarray:
+        """The sorted particle ids of droplet k."""
+        return self.ids[self.offsets[k]:self.offsets[k + 1]]
+
+
+def droplet_key(ids) -> str:
+    """The key of a droplet: md5 of its sorted ids as little-endian int64, in hex."""
+    return hashlib.md5(np.sort(np.asarray(ids, dtype=np.int64)).astype("<i8").tobytes()).hexdigest()
+
+
+def read_droplet_table(path) -> DropletTable:
+    """One droplets_<timeIndex>.h5 file."""
+    import h5py
+
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("no droplet table", path, "run sphFoam with a droplets function object")
+    with h5py.File(path, "r") as f:
+        one = lambda k: f[k][()][0]   # noqa: E731
+        return DropletTable(
+            time=float(one("time")), time_index=int(one("timeIndex")),
+            key=np.array([k.decode() for k in f["key"][()]], dtype=str),
+            n_particles=f["nParticles"][()], volume=f["volume"][()], diameter=f["diameter"][()],
+            centre=f["centre"][()].reshape(-1, 3), velocity=f["velocity"][()].reshape(-1, 3),
+            sphericity=f["sphericity"][()], touches=f["touches"][()].astype(bool),
+            offsets=f["offsets"][()], ids=f["ids"][()],
+            n_dismissed=int(one("nDismissed")), dismissed_particles=int(one("dismissedParticles")),
+            intact_length=float(one("intactLength")), phase=one("phase").decode(),
+            connection_distance=float(one("connectionDistance")), min_particles=int(one("minParticles")),
+            dimension=int(one("dimension")), dx=float(one("dx")))
+
+
+def droplet_tables(directory) -> list[Path]:
+    """The droplet tables of one postProcessing/<name>/<startTime>/ directory, by time index."""
+    files = [p for p in Path(directory).glob("droplets_*.h5") if re.fullmatch(r"droplets_\d+\.h5", p.name)]
+    return sorted(files, key=lambda p: int(p.stem.split("_")[1]))
+
+
+def read_droplet_series(path) -> dict[str, np.ndarray]:
+    """droplets.dat as columns by name."""
+    path = Path(path)
+    header = None
+    for line in path.read_text().splitlines():
+        if line.startswith("# Time"):
+            header = line[1:].split()
+    if header is None:
+        raise InputError("no '# Time' header line", path, "is this a droplets.dat?")
+    data = np.loadtxt(path, comments="#", ndmin=2)
+    return {name: data[:, k] for k, name in enumerate(header)}
+
+
+@cli.guard
+def main(argv=None) -> int:
+    ap = cli.parser("sph4foam.droplets", __doc__, "A summary of the droplets function object's tables.\n\n"
+                    "    python -m sph4foam.droplets CASE [--name drops]")
+    ap.add_argument("case", help="case directory (postProcessing/<name>/<startTime>/droplets_*.h5)")
+    ap.add_argument("--name", default="droplets", help="name of the function object (default droplets)")
+    a = ap.parse_args(argv)
+    root = Path(a.case) / "postProcessing" / a.name
+    starts = sorted(p for p in root.glob("*") if p.is_dir()) if root.is_dir() else []
+    if not starts:
+        raise InputError("no droplets output", root, "run sphFoam with a droplets function object of that name")
+    for start in starts:
+        for f in droplet_tables(start):
+            t = read_droplet_table(f)
+            big = f", largest d {t.diameter.max():.4g} m" if len(t) else ""
+            print(f"{f.relative_to(a.case)}: t = {t.time:g}, {len(t)} droplets, {t.n_dismissed} dismissed "
+                  f"({t.dismissed_particles} particles){big}, intact length {t.intact_length:.4g}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

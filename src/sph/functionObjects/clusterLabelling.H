@@ -1,0 +1,72 @@
+/*---------------------------------------------------------------------------*\
+  sph4foam: connected components of a point set (connected-component
+  labelling, Rosenfeld and Pfaltz 1966) and the points near another set.
+
+Description
+    Two points are connected when |x_a - x_b| <= d (in 2D z is ignored). The
+    points are binned into cubes of side d (a radix sort of their cell keys and
+    an open-addressing table of the occupied cells: no grid over the bounding
+    box, so a sparse spray costs no more than a dense jet), every pair within d
+    is found in the 3^dim neighbouring cells (half of the stencil, each pair
+    once) and joined by a union-find with path halving. Linear in the number of
+    points for a bounded number of points per cell (a liquid at spacing dx with
+    d of a few dx).
+
+    The partition does not depend on the order of the points; the component
+    numbers do (the first point of each component in input order gets the
+    lowest number): callers label components by their smallest particle id.
+\*---------------------------------------------------------------------------*/
+#pragma once
+
+#include "primitives.H"
+
+#include <cstdint>
+#include <vector>
+
+namespace sph
+{
+
+//- Points binned into cubes of side d: the neighbour search of the labelling
+class pointBins
+{
+public:
+    pointBins(const std::vector<Vec3>& pts, scalar d, int dim);
+
+    //- Call f(j) for every point j within d of p (p need not be one of the points)
+    template<class F>
+    void forNear(const Vec3& p, F&& f) const;
+
+    //- Call f(a, b), a != b, once for every pair of points within d
+    template<class F>
+    void forPairs(F&& f) const;
+
+private:
+    std::int64_t keyOf(const Vec3& p, int ox = 0, int oy = 0, int oz = 0) const;
+    //- The index of the occupied cell with that key, or -1
+    std::int64_t findCell(std::int64_t key) const;
+    bool within(const Vec3& a, const Vec3& b) const
+    {
+        const scalar dx = a.x - b.x, dy = a.y - b.y, dz = dim_ == 3 ? a.z - b.z : 0.0;
+        return dx*dx + dy*dy + dz*dz <= d2_;
+    }
+
+    const std::vector<Vec3>& pts_;
+    scalar d_, d2_;
+    int dim_;
+    Vec3 lo_;
+    std::vector<std::uint32_t> order_;      // points sorted by cell
+    std::vector<std::int64_t> cellKey_;     // occupied cells, in key order
+    std::vector<std::uint32_t> cellStart_;  // their ranges in order_ (nCells + 1)
+    std::vector<std::int64_t> table_;       // open addressing: cell index or -1
+    std::uint64_t mask_ = 0;
+};
+
+//- Component number of every point (0 .. nComponents-1, numbered by first point)
+std::vector<std::uint32_t> connectedComponents(const pointBins& bins, std::size_t n, std::uint32_t& nComponents);
+
+//- For every point of pts: 1 if a point of others is within d (others' bins)
+std::vector<std::uint8_t> nearAny(const std::vector<Vec3>& pts, const pointBins& others);
+
+} // namespace sph
+
+#include "clusterLabellingI.H"

@@ -1,0 +1,83 @@
+"""Tiny 2D cases of water blobs for the droplets and sliceStatistics tests.
+
+The damBreak tutorial's dictionaries (freeSurface mode, water, the closed tank wall
+'tank') with a set-up dictionary of our own: dx = 5 mm, a tank 0.3 x 0.15 m, and
+the fluid regions given (uniform pressure: every particle has V = m/rho = dx^2).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from sphcase import dambreak_case, run, write
+
+DX = 0.005
+
+HEADER = "FoamFile { version 2.0; format ascii; class dictionary; object %s; }\n"
+
+SETUP = HEADER % "sphSetParticlesDict" + """
+dimension 2;
+dx        %(dx)g;
+origin    (0 0 0);
+domain    { min (-0.02 -0.02 0); max (0.32 0.17 0); periodic (); }
+walls
+{
+    tank { boundary noSlip; side outside; geometry { type box; min (0 0 0); max (0.3 0.15 0); } }
+}
+fluids
+{
+%(fluids)s
+}
+"""
+
+
+def circle(name: str, x: float, y: float, r: float) -> str:
+    return f"    {name} {{ phase water; U (0 0 0); geometry {{ type sphere; centre ({x} {y} 0); radius {r}; }} }}\n"
+
+
+def box(name: str, lo, hi) -> str:
+    return (f"    {name} {{ phase water; U (0 0 0); geometry {{ type box; min ({lo[0]} {lo[1]} 0); "
+            f"max ({hi[0]} {hi[1]} 0); }} }}\n")
+
+
+# two circles of radius 6 dx, 26 dx apart (centre to centre); the chain: one lattice row
+# (y = 0.0725) from the left circle's edge to the right one's
+BLOB_A = circle("blobA", 0.07, 0.0725, 0.03)
+BLOB_B = circle("blobB", 0.2, 0.0725, 0.03)
+CHAIN = box("chain", (0.099, 0.071), (0.171, 0.074))
+# the chain with two particles (x = 0.1325, 0.1375) missing: a gap of 3 dx
+CUT_CHAIN = box("chainL", (0.099, 0.071), (0.13, 0.074)) + box("chainR", (0.14, 0.071), (0.171, 0.074))
+# 4 rows on the tank floor (touches the wall 'tank'), and a pair of particles (dismissed)
+FLOOR = box("floor", (0.24, 0.0), (0.28, 0.02))
+PAIR = box("pair", (0.14, 0.12), (0.15, 0.124))
+
+DROPLETS = """
+    drops {{ type droplets; phase water; connectionDistance {cd}; minParticles 5; writeControl {wc};
+             writeInterval {wi}; intactLength {{ patch tank; axis (0 1 0); }} }}
+"""
+SLICES = """
+    slices { type sliceStatistics; phase water; axis (1 0 0); nSlices 6; range (0 0.3);
+             writeControl timeStep; writeInterval 4; }
+"""
+
+
+def droplet_case(root: Path, fluids: str, functions: str = "", end_time: float = 0.0,
+                 write_interval: float = 0.001) -> Path:
+    """A case of `fluids` (set up by sphSetParticles) with `functions` in its controlDict."""
+    case = dambreak_case(root)
+    write(case, "system/sphSetParticlesDict", SETUP % {"dx": DX, "fluids": fluids})
+    cd = (case / "system" / "controlDict").read_text().replace("functions\n{\n}", "functions\n{\n%s}" % functions)
+    write(case, "system/controlDict", cd)
+    write(case, "system/controlDict.quick", f"endTime {end_time:g}; writeInterval {write_interval:g}; "
+                                            "particleFormats (vtkhdf);\n")
+    run("sphSetParticles", case)
+    return case
+
+
+def drops(cd: float = 1.5, wc: str = "writeTime", wi: float = 1) -> str:
+    return DROPLETS.format(cd=cd, wc=wc, wi=wi)
+
+
+def decompose_dict(case: Path, n: int) -> None:
+    write(case, "system/decomposeParDict", HEADER % "decomposeParDict"
+          + f"numberOfSubdomains {n};\nmethod simple;\nsimpleCoeffs {{ n ({n} 1 1); delta 0.001; }}\n")
