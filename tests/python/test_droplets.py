@@ -65,6 +65,19 @@ def test_dumbbell(tmp_path, chain, n):
         assert t.diameter[0] == pytest.approx(np.sqrt(4*t.volume[0]/np.pi), rel=1e-14)
 
 
+@pytest.mark.parametrize("region,axis,extent", [
+    ("region { type box; min (0.05 0.06 0); max (0.06 0.07 0); }", "(1 0 0)", 11*DX),   # blob A, across
+    ("region { type box; min (0.19 0.04 0); max (0.21 0.05 0); }", "(0 -2 0)", 10*DX),  # blob B, up (|axis| 2)
+    ("region { type box; min (0.5 0.5 0); max (0.6 0.6 0); }", "(1 0 0)", 0),          # nothing inside
+])
+def test_intact_length_region(tmp_path, region, axis, extent):
+    case = droplet_case(tmp_path / "c", BLOB_A + BLOB_B,
+                        drops().replace("patch tank;", region).replace("axis (0 1 0)", f"axis {axis}"))
+    t = read_droplet_table(_post(case) / "droplets_0.h5")
+    assert sum(t.touches) == (extent > 0)
+    assert t.intact_length == pytest.approx(extent, rel=1e-12, abs=1e-15)
+
+
 def _scipy_droplets(particles, cd, min_particles, patch):
     """An independent labelling: SciPy's pairs within cd dx and connected components."""
     pd = particles["point_data"]
@@ -122,7 +135,13 @@ def test_same_on_1_2_3_ranks(ranks):
         for f in files:
             assert filecmp.cmp(ref / f, other / f, shallow=False), f"{f} differs on {n} ranks"
     series = read_droplet_series(ref / "drops" / "0" / "droplets.dat")
-    assert np.all(series["nDroplets"] >= 2) and np.all(series["nDismissed"] >= 1)
+    assert np.all(series["nDroplets"] == 2) and np.all(series["nDismissed"] == 1)
+    # at the start: the pair dismissed, the 4 x 8 block on the floor touches the tank,
+    # its 4 rows 3 dx high
+    t = read_droplet_table(ref / "drops" / "0" / "droplets_0.h5")
+    assert (t.n_dismissed, t.dismissed_particles) == (1, 2) and series["dismissedParticles"][0] == 2
+    assert sum(t.touches) == 1 and t.n_particles[t.touches] == [32]
+    assert t.intact_length == pytest.approx(3*DX, rel=1e-12) and series["intactLength"][0] == pytest.approx(3*DX)
 
 
 @pytest.mark.parametrize("n", [2, 3])

@@ -13,7 +13,8 @@ namespace
 constexpr int keyBits = 21;                         // cells per direction < 2^21
 constexpr std::int64_t keyRange = std::int64_t(1) << keyBits;
 
-std::uint64_t hashKey(std::int64_t key) { return std::uint64_t(key)*0x9E3779B97F4A7C15ull; }
+//- Fibonacci hashing: the high bits of the product mix all three cell coordinates
+std::uint64_t hashKey(std::int64_t key, int shift) { return (std::uint64_t(key)*0x9E3779B97F4A7C15ull) >> shift; }
 
 } // namespace
 
@@ -38,7 +39,8 @@ pointBins::pointBins(const std::vector<Vec3>& pts, scalar d, int dim)
     // the occupied cells, numbered in order of first appearance (open addressing),
     // then a counting sort of the points by cell: linear in n
     std::uint64_t size = 16;
-    while (size < 2*std::uint64_t(n) + 16) size <<= 1;
+    shift_ = 60;
+    while (size < 2*std::uint64_t(n) + 16) { size <<= 1; --shift_; }
     mask_ = size - 1;
     table_.assign(size, -1);
     std::vector<std::uint32_t> cellOf(n);
@@ -46,7 +48,7 @@ pointBins::pointBins(const std::vector<Vec3>& pts, scalar d, int dim)
     for (std::size_t i = 0; i < n; ++i)
     {
         const std::int64_t key = keyOf(pts[i]);
-        std::uint64_t h = hashKey(key) & mask_;
+        std::uint64_t h = hashKey(key, shift_);
         while (table_[h] >= 0 && cellKey_[table_[h]] != key) h = (h + 1) & mask_;
         if (table_[h] < 0)
         {
@@ -77,7 +79,7 @@ std::int64_t pointBins::keyOf(const Vec3& p, int ox, int oy, int oz) const
 std::int64_t pointBins::findCell(std::int64_t key) const
 {
     if (key < 0 || cellKey_.empty()) return -1;
-    std::uint64_t h = hashKey(key) & mask_;
+    std::uint64_t h = hashKey(key, shift_);
     while (table_[h] >= 0)
     {
         if (cellKey_[table_[h]] == key) return table_[h];
@@ -117,6 +119,22 @@ std::vector<std::uint8_t> nearAny(const std::vector<Vec3>& pts, const pointBins&
     for (std::size_t i = 0; i < pts.size(); ++i)
         others.forNear(pts[i], [&](std::uint32_t) { near[i] = 1; });
     return near;
+}
+
+std::vector<std::uint32_t> radixSorted(const std::vector<std::uint64_t>& key, std::vector<std::uint32_t> order)
+{
+    std::uint64_t maxKey = 0;
+    for (std::uint32_t i : order) maxKey = std::max(maxKey, key[i]);
+    std::vector<std::uint32_t> tmp(order.size());
+    for (int shift = 0; shift < 64 && (maxKey >> shift); shift += 11)
+    {
+        std::uint32_t count[2049] = {};
+        for (std::uint32_t i : order) ++count[((key[i] >> shift) & 2047) + 1];
+        for (int b = 0; b < 2048; ++b) count[b + 1] += count[b];
+        for (std::uint32_t i : order) tmp[count[(key[i] >> shift) & 2047]++] = i;
+        order.swap(tmp);
+    }
+    return order;
 }
 
 } // namespace sph

@@ -59,6 +59,7 @@ private:
     std::vector<std::uint32_t> cellStart_;  // their ranges in order_ (nCells + 1)
     std::vector<std::int64_t> table_;       // open addressing: cell index or -1
     std::uint64_t mask_ = 0;
+    int shift_ = 60;                        // 64 - log2(table size)
 };
 
 //- Component number of every point (0 .. nComponents-1, numbered by first point)
@@ -66,6 +67,10 @@ std::vector<std::uint32_t> connectedComponents(const pointBins& bins, std::size_
 
 //- For every point of pts: 1 if a point of others is within d (others' bins)
 std::vector<std::uint8_t> nearAny(const std::vector<Vec3>& pts, const pointBins& others);
+
+//- order stably sorted by key[order[i]] (LSD radix sort, 11-bit digits, as many
+//  as the largest key needs): linear in the number of keys
+std::vector<std::uint32_t> radixSorted(const std::vector<std::uint64_t>& key, std::vector<std::uint32_t> order);
 
 } // namespace sph
 

@@ -240,6 +240,10 @@ dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
     const scalar d = o.connectionDistance*s.model.dx;
     std::vector<dropletParticle> liquid, anchors;
     const particleFields& P = s.P;
+    std::size_t nMine = 0;
+    for (std::size_t i = 0; i < P.nOwned; ++i)
+        nMine += P.kind[i] == std::int32_t(particleKind::fluid) && P.phase[i] == o.phase;
+    liquid.reserve(nMine);
     for (std::size_t i = 0; i < P.nOwned; ++i)
     {
         dropletParticle p;
@@ -298,8 +302,21 @@ dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
         }
     }
     else home = std::move(out[0]);
-    std::sort(home.begin(), home.end(), [](const dropletParticle& a, const dropletParticle& b)
-              { return a.label_ != b.label_ ? a.label_ < b.label_ : a.id < b.id; });
+    // by label, then by id: two stable radix sorts (linear, unlike a comparison sort)
+    std::vector<std::uint64_t> byId(home.size()), byLabel(home.size());
+    std::vector<std::uint32_t> order(home.size());
+    for (std::size_t i = 0; i < home.size(); ++i)
+    {
+        byId[i] = std::uint64_t(home[i].id);
+        byLabel[i] = std::uint64_t(home[i].label_);
+        order[i] = std::uint32_t(i);
+    }
+    order = radixSorted(byLabel, radixSorted(byId, std::move(order)));
+    {
+        std::vector<dropletParticle> sorted(home.size());
+        for (std::size_t i = 0; i < home.size(); ++i) sorted[i] = home[order[i]];
+        home.swap(sorted);
+    }
 
     dropletFrame f;
     std::vector<char> rowBytes;
