@@ -53,6 +53,14 @@ def test_two_blobs(tmp_path):
     assert t.phase == "water" and t.dimension == 2 and t.dx == DX and t.intact_length == 0
 
 
+def test_all_dismissed(tmp_path):
+    """minParticles above every cluster: an empty table (zero-length datasets), all counted."""
+    case = droplet_case(tmp_path / "c", BLOB_A + BLOB_B, drops().replace("minParticles 5", "minParticles 1000"))
+    t = read_droplet_table(_post(case) / "droplets_0.h5")
+    assert len(t) == 0 and len(t.ids) == 0 and list(t.offsets) == [0]
+    assert (t.n_dismissed, t.dismissed_particles) == (2, 2*_lattice_count(case, 0.07, 0.0725, 0.03))
+
+
 @pytest.mark.parametrize("chain,n", [(CHAIN, 1), (CUT_CHAIN, 2)])
 def test_dumbbell(tmp_path, chain, n):
     case = droplet_case(tmp_path / "c", BLOB_A + chain + BLOB_B, drops())

@@ -78,7 +78,8 @@ def test_fault(base, tmp_path, name, mode):
     assert not (case / "postProcessing").exists(), "something was written"
 
 
-@pytest.mark.parametrize("name", ["phase that does not exist", "unknown intactLength patch", "slices: phase"])
+@pytest.mark.parametrize("name", ["phase that does not exist", "unknown intactLength patch", "slices: phase",
+                                  "connectionDistance 0", "slices: oblique axis without area"])
 def test_fault_parallel(base, tmp_path, name):
     functions, needles = FAULTS[name]
     case = _with(base, tmp_path, functions)

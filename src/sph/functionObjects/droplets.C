@@ -9,9 +9,13 @@ namespace sph
 droplets::droplets(const word& name, const dictionary& d)
     : functionObject(name, d)
 {
-    d.checkKeys({"type", "writeControl", "writeInterval", "enabled", "phase", "connectionDistance",
-                 "minParticles", "intactLength"});
-    options_ = dropletOptions::read(d, true);
+    // every rank reads the same dictionary: one message
+    Pstream::everyRank([&]
+    {
+        d.checkKeys({"type", "writeControl", "writeInterval", "enabled", "phase", "connectionDistance",
+                     "minParticles", "intactLength"});
+        options_ = dropletOptions::read(d, true);
+    });
 }
 
 void droplets::start(const runState& s)

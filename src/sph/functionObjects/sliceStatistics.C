@@ -13,6 +13,12 @@ namespace sph
 sliceStatistics::sliceStatistics(const word& name, const dictionary& d)
     : functionObject(name, d), dict_(d)
 {
+    // every rank reads the same dictionary: one message
+    Pstream::everyRank([&] { read(d); });
+}
+
+void sliceStatistics::read(const dictionary& d)
+{
     d.checkKeys({"type", "writeControl", "writeInterval", "enabled", "phase", "connectionDistance",
                  "minParticles", "origin", "axis", "edges", "nSlices", "range", "area"});
     options_ = dropletOptions::read(d, false);

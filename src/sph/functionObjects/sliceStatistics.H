@@ -76,6 +76,7 @@ protected:
     void write(const runState& s) override;
 
 private:
+    void read(const dictionary& d);
     //- The slice of axial coordinate s, or -1 outside every slice
     int sliceOf(scalar s) const;
 
