@@ -22,6 +22,7 @@ add_library(sphModels SHARED
     functionObjects/openBoundaryFlux.C
     functionObjects/clusterLabelling.C
     functionObjects/dropletLabelling.C
+    functionObjects/dropletOptions.C
     functionObjects/dropletTableIO.C
     functionObjects/droplets.C
     functionObjects/sliceStatistics.C

@@ -11,6 +11,7 @@
 #include "Pstream.H"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -79,12 +80,17 @@ int main(int argc, char** argv)
         const runState st{caseDir, model, P, 0, 0, empty};
         Pstream::barrier();
         const auto t0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
         const dropletFrame f = labelDroplets(st, o);
+        const double cpu = double(std::clock() - c0)/CLOCKS_PER_SEC;
         Pstream::barrier();
         const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // CPU time too: on a loaded machine the wall clock measures the neighbours
+        const double cpuMax = Pstream::reduceMax(cpu);
         if (Pstream::master())
-            std::printf("%zu particles, %d rank(s): %zu droplets, %.3f s, %.3f us per particle\n", nTotal,
-                        Pstream::nProcs(), f.rows.size(), sec, 1e6*sec/double(nTotal));
+            std::printf("%zu particles, %d rank(s): %zu droplets, wall %.3f s (%.3f us per particle), "
+                        "CPU %.3f s on the busiest rank\n", nTotal, Pstream::nProcs(), f.rows.size(), sec,
+                        1e6*sec/double(nTotal), cpuMax);
     }
     Pstream::finalize();
     return 0;
