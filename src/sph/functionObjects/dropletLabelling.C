@@ -283,14 +283,20 @@ dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
             anchorBins.forNear(x[i], [&](std::uint32_t) { liquid[i].touch = 1; });
     }
 
-    // every cluster's particles to its home rank (label mod nProcs)
+    // a cluster that crosses no processor boundary (no ghost in it, none of it sent
+    // as a ghost) is whole here; the others go to a home rank (label mod nProcs)
+    std::vector<std::uint8_t> shared(nComp, 0);
+    for (std::size_t i = nOwnLiquid; i < liquid.size(); ++i) shared[comp[i]] = 1;
+    for (const auto& sent : g.sent) for (std::uint32_t i : sent) shared[comp[i]] = 1;
+    std::vector<dropletParticle> home;
+    home.reserve(nOwnLiquid);
     std::vector<std::vector<dropletParticle>> out(nP);
     for (std::size_t i = 0; i < nOwnLiquid; ++i)
     {
         liquid[i].label_ = lab[comp[i]];
-        out[std::size_t(liquid[i].label_ % nP)].push_back(liquid[i]);
+        if (shared[comp[i]]) out[std::size_t(liquid[i].label_ % nP)].push_back(liquid[i]);
+        else home.push_back(liquid[i]);
     }
-    std::vector<dropletParticle> home;
     if (Pstream::parRun())
     {
         std::vector<std::vector<char>> send(nP);
@@ -301,7 +307,6 @@ dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
             home.insert(home.end(), v.begin(), v.end());
         }
     }
-    else home = std::move(out[0]);
     // by label, then by id: two stable radix sorts (linear, unlike a comparison sort)
     std::vector<std::uint64_t> byId(home.size()), byLabel(home.size());
     std::vector<std::uint32_t> order(home.size());

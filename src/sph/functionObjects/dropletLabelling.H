@@ -14,10 +14,14 @@ Description
     changes (an exact reduceSum of the changes as the stop test). A particle's
     final label is the smallest id of its cluster: the same on any rank count.
 
-    Each cluster's particles are then sent to one rank (label mod nProcs), sorted
-    by id there, and its sums taken in that order: the figures do not depend on
-    how the particles were split (rather than exactSums: the sphericity needs
-    all of a cluster's positions and its centre together anyway).
+    Each cluster's sums are taken on one rank over its particles sorted by id:
+    a cluster that crosses no processor boundary (no ghost in it, none of it a
+    ghost elsewhere) where it is, the others on a home rank (label mod nProcs)
+    that their particles are sent to. The figures do not depend on how the
+    particles were split (rather than exactSums: the sphericity needs all of a
+    cluster's positions and its centre together anyway). The rows, with their
+    ids, then go to the master, which writes them. The labelling runs on one
+    thread per rank.
 
     Per droplet (clusters of at least minParticles particles), paper section 2.4
     and FORMULATION.md section 5, V_i = m_i/rho_i (2D: per unit depth):
