@@ -202,6 +202,9 @@ def test_post_process_reproduces_in_run(ranks, tmp_path):
     assert "droplets_0.h5" in common
     for name in common:
         assert filecmp.cmp(in_run / "drops" / "0" / name, post / "drops" / "0" / name, shallow=False), name
+    # the slices of the start (the one labelled step every 4 that is also written)
+    rows = [(d / "slices" / "0" / "sliceStatistics.dat").read_text().splitlines() for d in (in_run, post)]
+    assert [r for r in rows[0] if r.startswith("0\t")] == [r for r in rows[1] if r.startswith("0\t")] != []
 
 
 def test_slice_statistics(ranks):

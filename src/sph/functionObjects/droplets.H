@@ -14,8 +14,9 @@ Description
     Output, under postProcessing/<name>/<startTime>/:
 
     droplets_<timeIndex>.h5 (HDF5, one per labelled step, written atomically:
-    a hidden temporary, then renamed), n droplets in rows sorted by their
-    smallest particle id:
+    a hidden temporary, then renamed; HDF5 rather than CSV for the particle ids,
+    8 bytes each and exact, and the same bytes for the same table: no time
+    stamps), n droplets in rows sorted by their smallest particle id:
         time [1], timeIndex [1] (int64)
         key         (n) fixed-length strings of 32 bytes, the md5 in hex
         nParticles  (n) int64
