@@ -31,8 +31,26 @@ fluids
 """
 
 
-def circle(name: str, x: float, y: float, r: float) -> str:
-    return f"    {name} {{ phase water; U (0 0 0); geometry {{ type sphere; centre ({x} {y} 0); radius {r}; }} }}\n"
+# a 3D box 0.1 m wide at dx = 1 cm
+SETUP_3D = HEADER % "sphSetParticlesDict" + """
+dimension 3;
+dx        0.01;
+origin    (0 0 0);
+domain    { min (-0.04 -0.04 -0.04); max (0.14 0.14 0.14); periodic (); }
+walls
+{
+    tank { boundary noSlip; side outside; geometry { type box; min (0 0 0); max (0.1 0.1 0.1); } }
+}
+fluids
+{
+%(fluids)s
+}
+"""
+
+
+def circle(name: str, x: float, y: float, r: float, z: float = 0) -> str:
+    """A circle (2D) or sphere (3D) of water."""
+    return f"    {name} {{ phase water; U (0 0 0); geometry {{ type sphere; centre ({x} {y} {z}); radius {r}; }} }}\n"
 
 
 def box(name: str, lo, hi) -> str:
@@ -62,10 +80,10 @@ SLICES = """
 
 
 def droplet_case(root: Path, fluids: str, functions: str = "", end_time: float = 0.0,
-                 write_interval: float = 0.001) -> Path:
-    """A case of `fluids` (set up by sphSetParticles) with `functions` in its controlDict."""
+                 write_interval: float = 0.001, setup: str = SETUP) -> Path:
+    """A case of `fluids` (set up by sphSetParticles from `setup`) with `functions` in its controlDict."""
     case = dambreak_case(root)
-    write(case, "system/sphSetParticlesDict", SETUP % {"dx": DX, "fluids": fluids})
+    write(case, "system/sphSetParticlesDict", setup % {"dx": DX, "fluids": fluids})
     cd = (case / "system" / "controlDict").read_text().replace("functions\n{\n}", "functions\n{\n%s}" % functions)
     write(case, "system/controlDict", cd)
     write(case, "system/controlDict.quick", f"endTime {end_time:g}; writeInterval {write_interval:g}; "

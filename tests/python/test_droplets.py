@@ -16,8 +16,8 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from dropletcase import (BLOB_A, BLOB_B, CHAIN, CUT_CHAIN, DX, FLOOR, PAIR, SLICES, decompose_dict, droplet_case,
-                         drops)
+from dropletcase import (BLOB_A, BLOB_B, CHAIN, CUT_CHAIN, DX, FLOOR, PAIR, SETUP_3D, SLICES, circle, decompose_dict,
+                         droplet_case, drops)
 from sph4foam.droplets import droplet_key, droplet_tables, read_droplet_series, read_droplet_table
 from sph4foam.particles import KIND_FLUID, read_particles
 from sphcase import run, run_parallel
@@ -51,6 +51,34 @@ def test_two_blobs(tmp_path):
         assert 0.85 < t.sphericity[k] <= 1
         assert t.key[k] == droplet_key(t.droplet_ids(k))
     assert t.phase == "water" and t.dimension == 2 and t.dx == DX and t.intact_length == 0
+
+
+def test_two_spheres_3d(tmp_path):
+    """3D: volumes n dx^3, d = (6V/pi)^(1/3), centres on the lattice's symmetry points."""
+    spheres = circle("a", 0.025, 0.05, 0.02, 0.05) + circle("b", 0.075, 0.05, 0.02, 0.05)
+    case = droplet_case(tmp_path / "c", spheres, drops().replace("axis (0 1 0)", "axis (0 0 1)"), setup=SETUP_3D)
+    t = read_droplet_table(_post(case) / "droplets_0.h5")
+    d = read_particles(case / "0" / "particles.hdf")
+    p = d["points"][d["point_data"]["kind"] == KIND_FLUID]
+    assert len(t) == 2 and t.dimension == 3
+    for k, x in enumerate((0.025, 0.075)):
+        n = int(np.sum(((p - (x, 0.05, 0.05))**2).sum(1) < 0.02**2))
+        assert t.n_particles[k] == n and n > 20
+        assert t.volume[k] == pytest.approx(n*0.01**3, rel=1e-12)
+        assert t.diameter[k] == pytest.approx(np.cbrt(6*t.volume[k]/np.pi), rel=1e-14)
+        assert t.diameter[k] == pytest.approx(0.04, rel=0.1)
+        assert np.allclose(t.centre[k], (x, 0.05, 0.05), atol=1e-12)
+        assert t.key[k] == droplet_key(t.droplet_ids(k))
+
+
+def test_sphericity_of_a_line(tmp_path):
+    """A row of 20 particles: d/2 = (20/pi)^(1/2) dx = 2.52 dx about its middle holds 6 of them."""
+    row = "    row { phase water; U (0 0 0); geometry { type box; min (0.05 0.071 0); max (0.15 0.074 0); } }\n"
+    case = droplet_case(tmp_path / "c", row, drops())
+    t = read_droplet_table(_post(case) / "droplets_0.h5")
+    assert list(t.n_particles) == [20]
+    assert t.sphericity[0] == pytest.approx(6/20, rel=1e-12)
+    assert t.diameter[0] == pytest.approx(np.sqrt(4*20/np.pi)*DX, rel=1e-12)
 
 
 def test_all_dismissed(tmp_path):
