@@ -18,6 +18,7 @@ from scipy.spatial import cKDTree
 
 from dropletcase import (BLOB_A, BLOB_B, CHAIN, CUT_CHAIN, DX, FLOOR, PAIR, SETUP_3D, SLICES, circle, decompose_dict,
                          droplet_case, drops)
+from faults import expect_ok, run_python
 from sph4foam.droplets import droplet_key, droplet_tables, read_droplet_series, read_droplet_table
 from sph4foam.particles import KIND_FLUID, read_particles
 from sphcase import run, run_parallel
@@ -51,6 +52,8 @@ def test_two_blobs(tmp_path):
         assert 0.85 < t.sphericity[k] <= 1
         assert t.key[k] == droplet_key(t.droplet_ids(k))
     assert t.phase == "water" and t.dimension == 2 and t.dx == DX and t.intact_length == 0
+    res = expect_ok(run_python("droplets", str(case), "--name", "drops"))
+    assert "droplets_0.h5: t = 0, 2 droplets, 0 dismissed" in res.out, res.tail()
 
 
 def test_two_spheres_3d(tmp_path):

@@ -155,6 +155,8 @@ FAULTS = {
     "massflow-empty": ("massflow", "{empty}", ["{empty}/postProcessing/massFlow", "openBoundaryFlux"]),
     "massflow-cut": ("massflow", "{flow}", ["{flow}/postProcessing/massFlow/0/massFlow.dat", "line 4"]),
     "massflow-window": ("massflow", "{flowok} --t0 5 --t1 6", ["postProcessing/massFlow", "--t0"]),
+    "droplets-missing": ("droplets", "{missing}", ["{missing}/postProcessing/droplets", "droplets function object"]),
+    "droplets-name": ("droplets", "{empty} --name drops", ["{empty}/postProcessing/drops"]),
     # runlog, particles
     "runlog-missing": ("runlog", "{missing}", ["{missing}", "no such case"]),
     "runlog-nolog": ("runlog", "{empty}", ["{empty}/log.sphFoam"]),
