@@ -50,21 +50,23 @@ scalar equivalentDiameter(scalar V, int dim)
     return dim == 2 ? std::sqrt(4*V/pi) : std::cbrt(6*V/pi);
 }
 
-//- One cluster's row from its particles sorted by id (the order of every sum)
-dropletRow makeRow(const dropletParticle* p, std::size_t n, const dropletOptions& o, int dim)
+//- One cluster's row from its particles all[idx[0..n)], sorted by id (the order of every sum)
+dropletRow makeRow(const std::vector<dropletParticle>& all, const std::uint32_t* idx, std::size_t n,
+                   const dropletOptions& o, int dim)
 {
+    auto p = [&](std::size_t k) -> const dropletParticle& { return all[idx[k]]; };
     dropletRow r;
-    r.minId = p[0].id;
+    r.minId = p(0).id;
     r.n = label(n);
     Vec3 mx, mu;
     for (std::size_t k = 0; k < n; ++k)
     {
-        r.V += p[k].V;
-        r.M += p[k].m;
-        mx += p[k].m*p[k].pos();
-        mu += p[k].m*Vec3(p[k].ux, p[k].uy, p[k].uz);
-        r.touches = r.touches || p[k].touch;
-        r.ids.push_back(p[k].id);
+        r.V += p(k).V;
+        r.M += p(k).m;
+        mx += p(k).m*p(k).pos();
+        mu += p(k).m*Vec3(p(k).ux, p(k).uy, p(k).uz);
+        r.touches = r.touches || p(k).touch;
+        r.ids.push_back(p(k).id);
     }
     r.centre = mx/r.M;
     r.U = mu/r.M;
@@ -77,10 +79,10 @@ dropletRow makeRow(const dropletParticle* p, std::size_t n, const dropletOptions
     r.sMax = -r.sMin;
     for (std::size_t k = 0; k < n; ++k)
     {
-        Vec3 rel = p[k].pos() - r.centre;
+        Vec3 rel = p(k).pos() - r.centre;
         if (dim == 2) rel.z = 0;
-        if (dot(rel, rel) <= R2) inside += p[k].V;
-        const scalar s = dot(p[k].pos(), a);
+        if (dot(rel, rel) <= R2) inside += p(k).V;
+        const scalar s = dot(p(k).pos(), a);
         r.sMin = std::min(r.sMin, s);
         r.sMax = std::max(r.sMax, s);
     }
@@ -234,7 +236,12 @@ scalar dropletFrame::intactLength() const
     return best ? best->sMax - best->sMin : 0;
 }
 
-dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
+namespace
+{
+
+//- This rank's share of the clusters, every particle with its label: the clusters
+//  that cross no processor boundary and those whose home rank this is
+std::vector<dropletParticle> clustersToSum(const runState& s, const dropletOptions& o)
 {
     const int dim = s.model.dim, nP = Pstream::nProcs();
     const scalar d = o.connectionDistance*s.model.dx;
@@ -268,35 +275,39 @@ dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
     if (Pstream::parRun()) g = exchangeGhosts(liquid, anchors, d, dim);
 
     // local components, labelled by their smallest id, then merged over the ranks
-    const std::vector<Vec3> x = positions(liquid);
-    const pointBins bins(x, d, dim);
     std::uint32_t nComp = 0;
-    const std::vector<std::uint32_t> comp = connectedComponents(bins, liquid.size(), nComp);
+    std::vector<std::uint32_t> comp;
+    {
+        const std::vector<Vec3> x = positions(liquid);
+        comp = connectedComponents(pointBins(x, d, dim), liquid.size(), nComp);
+        if (o.patch >= 0)
+        {
+            const std::vector<Vec3> xa = positions(anchors);
+            const pointBins anchorBins(xa, d, dim);
+            for (std::size_t i = 0; i < nOwnLiquid; ++i)
+                anchorBins.forNear(x[i], [&](std::uint32_t) { liquid[i].touch = 1; });
+        }
+    }
     std::vector<label> lab(nComp, std::numeric_limits<label>::max());
     for (std::size_t i = 0; i < liquid.size(); ++i) lab[comp[i]] = std::min(lab[comp[i]], liquid[i].id);
     if (Pstream::parRun()) mergeLabels(g, comp, lab);
-    if (o.patch >= 0)
-    {
-        const std::vector<Vec3> xa = positions(anchors);
-        const pointBins anchorBins(xa, d, dim);
-        for (std::size_t i = 0; i < nOwnLiquid; ++i)
-            anchorBins.forNear(x[i], [&](std::uint32_t) { liquid[i].touch = 1; });
-    }
 
     // a cluster that crosses no processor boundary (no ghost in it, none of it sent
     // as a ghost) is whole here; the others go to a home rank (label mod nProcs)
     std::vector<std::uint8_t> shared(nComp, 0);
     for (std::size_t i = nOwnLiquid; i < liquid.size(); ++i) shared[comp[i]] = 1;
     for (const auto& sent : g.sent) for (std::uint32_t i : sent) shared[comp[i]] = 1;
-    std::vector<dropletParticle> home;
-    home.reserve(nOwnLiquid);
+    // the clusters kept here move to the front of liquid (no copy), the ghosts are dropped
     std::vector<std::vector<dropletParticle>> out(nP);
+    std::size_t keep = 0;
     for (std::size_t i = 0; i < nOwnLiquid; ++i)
     {
         liquid[i].label_ = lab[comp[i]];
         if (shared[comp[i]]) out[std::size_t(liquid[i].label_ % nP)].push_back(liquid[i]);
-        else home.push_back(liquid[i]);
+        else liquid[keep++] = liquid[i];
     }
+    liquid.resize(keep);
+    std::vector<dropletParticle> home = std::move(liquid);
     if (Pstream::parRun())
     {
         std::vector<std::vector<char>> send(nP);
@@ -307,30 +318,38 @@ dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
             home.insert(home.end(), v.begin(), v.end());
         }
     }
+    return home;
+}
+
+} // namespace
+
+dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
+{
+    const int dim = s.model.dim, nP = Pstream::nProcs();
+    // the labelling's work arrays are gone when this returns
+    const std::vector<dropletParticle> home = clustersToSum(s, o);
     // by label, then by id: two stable radix sorts (linear, unlike a comparison sort)
-    std::vector<std::uint64_t> byId(home.size()), byLabel(home.size());
     std::vector<std::uint32_t> order(home.size());
-    for (std::size_t i = 0; i < home.size(); ++i)
     {
-        byId[i] = std::uint64_t(home[i].id);
-        byLabel[i] = std::uint64_t(home[i].label_);
-        order[i] = std::uint32_t(i);
-    }
-    order = radixSorted(byLabel, radixSorted(byId, std::move(order)));
-    {
-        std::vector<dropletParticle> sorted(home.size());
-        for (std::size_t i = 0; i < home.size(); ++i) sorted[i] = home[order[i]];
-        home.swap(sorted);
+        std::vector<std::uint64_t> byId(home.size()), byLabel(home.size());
+        for (std::size_t i = 0; i < home.size(); ++i)
+        {
+            byId[i] = std::uint64_t(home[i].id);
+            byLabel[i] = std::uint64_t(home[i].label_);
+            order[i] = std::uint32_t(i);
+        }
+        order = radixSorted(byLabel, radixSorted(byId, std::move(order)));
     }
 
     dropletFrame f;
     std::vector<char> rowBytes;
     std::vector<dropletRow> rows;
+    auto labelAt = [&](std::size_t k) { return home[order[k]].label_; };
     for (std::size_t b = 0, e = 0; b < home.size(); b = e)
     {
-        while (e < home.size() && home[e].label_ == home[b].label_) ++e;
+        while (e < home.size() && labelAt(e) == labelAt(b)) ++e;
         if (label(e - b) < o.minParticles) { ++f.nDismissed; f.nDismissedParticles += label(e - b); continue; }
-        dropletRow r = makeRow(home.data() + b, e - b, o, dim);
+        dropletRow r = makeRow(home, order.data() + b, e - b, o, dim);
         if (Pstream::parRun()) packRow(rowBytes, r);
         else rows.push_back(std::move(r));
     }
