@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <numeric>
 
 namespace sph
 {
@@ -283,9 +282,8 @@ std::vector<dropletParticle> clustersToSum(const runState& s, const dropletOptio
         if (o.patch >= 0)
         {
             const std::vector<Vec3> xa = positions(anchors);
-            const pointBins anchorBins(xa, d, dim);
-            for (std::size_t i = 0; i < nOwnLiquid; ++i)
-                anchorBins.forNear(x[i], [&](std::uint32_t) { liquid[i].touch = 1; });
+            const std::vector<std::uint8_t> near = nearAny(x, pointBins(xa, d, dim));
+            for (std::size_t i = 0; i < nOwnLiquid; ++i) liquid[i].touch = liquid[i].touch || near[i];
         }
     }
     std::vector<label> lab(nComp, std::numeric_limits<label>::max());
