@@ -1,6 +1,7 @@
 #include "dropletLabelling.H"
 #include "clusterLabelling.H"
 #include "error.H"
+#include "kernels.H"
 #include "Pstream.H"
 
 #include <openssl/evp.h>
@@ -15,8 +16,6 @@ namespace sph
 
 namespace
 {
-
-constexpr scalar pi = 3.14159265358979323846;
 
 //- A particle of the phase (or of the intactLength patch: anchor) as it travels between ranks
 struct dropletParticle
@@ -46,7 +45,7 @@ std::vector<T> fromBytes(const std::vector<char>& b)
 //- Equivalent diameter of a volume (2D: of an area per unit depth)
 scalar equivalentDiameter(scalar V, int dim)
 {
-    return dim == 2 ? std::sqrt(4*V/pi) : std::cbrt(6*V/pi);
+    return dim == 2 ? std::sqrt(4*V/kernels::pi) : std::cbrt(6*V/kernels::pi);
 }
 
 //- One cluster's row from its particles all[idx[0..n)], sorted by id (the order of every sum)

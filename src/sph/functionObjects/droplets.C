@@ -18,10 +18,14 @@ droplets::droplets(const word& name, const dictionary& d)
     });
 }
 
-void droplets::start(const runState& s)
+void droplets::check(const runState& s)
 {
     // every rank checks the same names: one message, nothing written before it
     Pstream::everyRank([&] { options_.resolve(s.model); });
+}
+
+void droplets::start(const runState& s)
+{
     const std::string startName = runTime::timeName(s.time, 10);
     dir_ = s.caseDir / "postProcessing" / name_ / startName;
     std::ofstream& f = openFile(s, "droplets.dat", startName);
@@ -35,8 +39,7 @@ void droplets::start(const runState& s)
           << "\n";
     f << "# volume [" << (s.model.dim == 2 ? "m2 per unit depth" : "m3") << "] of the droplets\n"
       << "# Time\ttimeIndex\tnDroplets\tnDismissed\tdismissedParticles\tvolume\tintactLength" << std::endl;
-    write(s);
-    lastStepWritten_ = s.timeIndex;
+    writeStartRow(s);
 }
 
 void droplets::write(const runState& s)

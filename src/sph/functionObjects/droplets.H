@@ -3,8 +3,9 @@
   component labelling, one table per labelled step, and the intact length.
 
 Description
-    Every labelled step (the start time, then as writeControl says; with sphFoam
-    -postProcess every written time) the fluid particles of the phase are
+    Every labelled step (as writeControl says, the start time included when it
+    would label there; with sphFoam -postProcess every selected written time)
+    the fluid particles of the phase are
     labelled into clusters: two are connected when at most connectionDistance x
     dx apart. Clusters of fewer than minParticles particles are dismissed (and
     counted); the others are droplets. The definitions (volume, centre,
@@ -85,6 +86,8 @@ class droplets : public functionObject
 {
 public:
     droplets(const word& name, const dictionary& d);
+    //- The phase and the intactLength patch or region against the case
+    void check(const runState& s) override;
     void start(const runState& s) override;
 
 protected:

@@ -62,7 +62,7 @@ int sliceStatistics::sliceOf(scalar s) const
     return int(std::upper_bound(edges_.begin(), edges_.end(), s) - edges_.begin()) - 1;
 }
 
-void sliceStatistics::start(const runState& s)
+void sliceStatistics::check(const runState& s)
 {
     Pstream::everyRank([&]
     {
@@ -79,6 +79,10 @@ void sliceStatistics::start(const runState& s)
         const Vec3 L = s.model.domain.length();
         for (int c = 0; c < s.model.dim; ++c) if (c != k) area_ *= L[c];
     });
+}
+
+void sliceStatistics::start(const runState& s)
+{
     std::ofstream& f = openFile(s, "sliceStatistics.dat", runTime::timeName(s.time, 10));
     f << "# Slices of phase " << options_.phaseName << " along (" << axis_.x << ' ' << axis_.y << ' ' << axis_.z
       << ") from (" << origin_.x << ' ' << origin_.y << ' ' << origin_.z << "), cross-section " << area_
@@ -87,8 +91,7 @@ void sliceStatistics::start(const runState& s)
       << "# count: droplets by centre; alpha: liquid volume fraction; SMD [m]: sum d^3/sum d^2; U [m/s]: "
          "volume-weighted droplet velocity\n"
       << "# Time\tslice\tsMin\tsMax\tcount\talpha\tSMD\tUx\tUy\tUz" << std::endl;
-    write(s);
-    lastStepWritten_ = s.timeIndex;
+    writeStartRow(s);
 }
 
 void sliceStatistics::write(const runState& s)

@@ -70,6 +70,8 @@ class sliceStatistics : public functionObject
 {
 public:
     sliceStatistics(const word& name, const dictionary& d);
+    //- The phase, and the axis when the slice area is the domain's
+    void check(const runState& s) override;
     void start(const runState& s) override;
 
 protected:
