@@ -238,6 +238,17 @@ def test_post_process_reproduces_in_run(ranks, tmp_path):
     assert [r for r in rows[0] if r.startswith("0\t")] == [r for r in rows[1] if r.startswith("0\t")] != []
 
 
+def test_post_process_latest_time_only(ranks, tmp_path):
+    """-func dropsW -latestTime: one table, in postProcessing/dropsW/<latest>/, the in-run one's bytes."""
+    case = shutil.copytree(ranks[1], tmp_path / "c")
+    in_run = droplet_tables(case / "postProcessing" / "dropsW" / "0")[-1]
+    run("sphFoam", case, "-postProcess", "-func", "dropsW", "-latestTime")
+    post = case / "postProcessing" / "dropsW" / "0.003"
+    assert [p.name for p in droplet_tables(post)] == [in_run.name]
+    assert filecmp.cmp(in_run, post / in_run.name, shallow=False)
+    assert not (case / "postProcessing" / "drops" / "0.003").exists()
+
+
 def test_slice_statistics(ranks):
     case = ranks[1]
     rows = np.loadtxt(case / "postProcessing" / "slices" / "0" / "sliceStatistics.dat", ndmin=2)
