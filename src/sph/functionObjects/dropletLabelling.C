@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 namespace sph
@@ -25,22 +24,6 @@ struct dropletParticle
     std::int32_t touch = 0, anchor = 0;
     Vec3 pos() const { return Vec3(x, y, z); }
 };
-
-template<class T>
-std::vector<char> toBytes(const std::vector<T>& v)
-{
-    std::vector<char> b(v.size()*sizeof(T));
-    if (!b.empty()) std::memcpy(b.data(), v.data(), b.size());
-    return b;
-}
-
-template<class T>
-std::vector<T> fromBytes(const std::vector<char>& b)
-{
-    std::vector<T> v(b.size()/sizeof(T));
-    if (!v.empty()) std::memcpy(v.data(), b.data(), v.size()*sizeof(T));
-    return v;
-}
 
 //- Equivalent diameter of a volume (2D: of an area per unit depth)
 scalar equivalentDiameter(scalar V, int dim)
@@ -143,24 +126,21 @@ ghostExchange exchangeGhosts(std::vector<dropletParticle>& liquid, std::vector<d
     };
     ghostExchange g;
     g.sent.resize(nP);
-    std::vector<std::vector<char>> send(nP);
+    std::vector<std::vector<dropletParticle>> send(nP);
     const std::size_t nLiquid = liquid.size(), nAnchor = anchors.size();
     for (int r = 0; r < nP; ++r)
     {
         if (r == me) continue;
-        std::vector<dropletParticle> out;
         for (std::size_t i = 0; i < nLiquid; ++i)
-            if (near(liquid[i], r)) { g.sent[r].push_back(std::uint32_t(i)); out.push_back(liquid[i]); }
-        for (std::size_t i = 0; i < nAnchor; ++i) if (near(anchors[i], r)) out.push_back(anchors[i]);
-        send[r] = toBytes(out);
+            if (near(liquid[i], r)) { g.sent[r].push_back(std::uint32_t(i)); send[r].push_back(liquid[i]); }
+        for (std::size_t i = 0; i < nAnchor; ++i) if (near(anchors[i], r)) send[r].push_back(anchors[i]);
     }
-    const auto recv = Pstream::allToAllBytes(send);
+    const auto recv = Pstream::allToAll(send);
     g.ghostStart.assign(nP + 1, liquid.size());
     for (int r = 0; r < nP; ++r)
     {
         g.ghostStart[r] = liquid.size();
-        for (const auto& p : fromBytes<dropletParticle>(recv[r]))
-            (p.anchor ? anchors : liquid).push_back(p);
+        for (const auto& p : recv[r]) (p.anchor ? anchors : liquid).push_back(p);
     }
     g.ghostStart[nP] = liquid.size();
     return g;
@@ -174,15 +154,13 @@ void mergeLabels(const ghostExchange& g, const std::vector<std::uint32_t>& comp,
     for (;;)
     {
         // to rank r: the labels of what r holds as ghosts, then of r's ghosts here
-        std::vector<std::vector<char>> send(nP);
+        std::vector<std::vector<label>> send(nP);
         for (int r = 0; r < nP; ++r)
         {
-            std::vector<label> v;
-            for (std::uint32_t i : g.sent[r]) v.push_back(lab[comp[i]]);
-            for (std::size_t i = g.ghostStart[r]; i < g.ghostStart[r + 1]; ++i) v.push_back(lab[comp[i]]);
-            send[r] = toBytes(v);
+            for (std::uint32_t i : g.sent[r]) send[r].push_back(lab[comp[i]]);
+            for (std::size_t i = g.ghostStart[r]; i < g.ghostStart[r + 1]; ++i) send[r].push_back(lab[comp[i]]);
         }
-        const auto recv = Pstream::allToAllBytes(send);
+        const auto recv = Pstream::allToAll(send);
         long long changed = 0;
         auto lower = [&](std::size_t i, label v)
         {
@@ -190,7 +168,7 @@ void mergeLabels(const ghostExchange& g, const std::vector<std::uint32_t>& comp,
         };
         for (int r = 0; r < nP; ++r)
         {
-            const std::vector<label> v = fromBytes<label>(recv[r]);
+            const std::vector<label>& v = recv[r];
             const std::size_t nG = g.ghostStart[r + 1] - g.ghostStart[r];
             for (std::size_t k = 0; k < nG && k < v.size(); ++k) lower(g.ghostStart[r] + k, v[k]);
             for (std::size_t k = 0; k < g.sent[r].size() && nG + k < v.size(); ++k) lower(g.sent[r][k], v[nG + k]);
@@ -307,13 +285,7 @@ std::vector<dropletParticle> clustersToSum(const runState& s, const dropletOptio
     std::vector<dropletParticle> home = std::move(liquid);
     if (Pstream::parRun())
     {
-        std::vector<std::vector<char>> send(nP);
-        for (int r = 0; r < nP; ++r) send[r] = toBytes(out[r]);
-        for (const auto& b : Pstream::allToAllBytes(send))
-        {
-            const auto v = fromBytes<dropletParticle>(b);
-            home.insert(home.end(), v.begin(), v.end());
-        }
+        for (const auto& v : Pstream::allToAll(out)) home.insert(home.end(), v.begin(), v.end());
     }
     return home;
 }

@@ -112,6 +112,28 @@ public:
         return out;
     }
 
+    //- Typed all-to-all of trivially copyable records: send[q] goes to rank q;
+    //  returns what each rank sent to this one
+    template<class T>
+    static std::vector<std::vector<T>> allToAll(const std::vector<std::vector<T>>& send)
+    {
+        static_assert(std::is_trivially_copyable_v<T>);
+        std::vector<std::vector<char>> b(send.size());
+        for (std::size_t q = 0; q < send.size(); ++q)
+        {
+            b[q].resize(send[q].size()*sizeof(T));
+            if (!b[q].empty()) std::memcpy(b[q].data(), send[q].data(), b[q].size());
+        }
+        const std::vector<std::vector<char>> recv = allToAllBytes(b);
+        std::vector<std::vector<T>> out(recv.size());
+        for (std::size_t q = 0; q < recv.size(); ++q)
+        {
+            out[q].resize(recv[q].size()/sizeof(T));
+            if (!out[q].empty()) std::memcpy(out[q].data(), recv[q].data(), out[q].size()*sizeof(T));
+        }
+        return out;
+    }
+
     //- Bytes sent by this rank through Pstream since the last reset (halo,
     //  migration, queries, gathers): the benchmark's figure
     static long long bytesSent() { return bytesSent_; }
