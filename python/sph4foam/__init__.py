@@ -12,6 +12,10 @@ front
 damBreak
     Comparison of front curves with Martin & Moyce (1952).
     Command line: ``python -m sph4foam.damBreak compare ...``.
+droplets
+    Reader for the droplets function object's tables (``read_droplet_table``: one
+    ``droplets_<timeIndex>.h5`` with CSR particle ids; ``read_droplet_series``:
+    ``droplets.dat``). Command line: ``python -m sph4foam.droplets CASE``.
 common
     The layer the analysis modules share: the command line (``common.cli``: parser,
     the main guard that turns a bad input into one ``error: <what> (<path>): <fix>``
