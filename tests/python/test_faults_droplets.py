@@ -8,7 +8,8 @@ from __future__ import annotations
 import pytest
 
 from dropletcase import BLOB_A, SLICES, decompose_dict, droplet_case, drops
-from faults import assert_unchanged, expect_fatal, expect_ok, run_app, run_parallel_app, snapshot
+from faults import (assert_unchanged, expect_fatal, expect_ok, fill_disk, run_app, run_parallel_app, snapshot, tmpfs,
+                    umount)
 from sphcase import write
 
 GOOD = drops()
@@ -89,3 +90,20 @@ def test_fault_parallel(base, tmp_path, name):
     assert res.out.count("FOAM FATAL") == 1, res.tail()
     assert_unchanged(case, before)
     assert not (case / "postProcessing").exists()
+
+
+def test_full_disk_writes_no_half_table(base, tmp_path):
+    """postProcessing on a full file system: a FOAM FATAL naming the table, and neither a
+    half table nor its hidden temporary left behind."""
+    case = _with(base, tmp_path, GOOD)
+    out = tmpfs(case / "postProcessing", "1m")
+    if out is None:
+        pytest.skip("mounting a tmpfs needs root")
+    try:
+        fill_disk(out, leave=4096)               # room for droplets.dat's header, not for the table
+        res = expect_fatal(run_app("sphFoam", case, "-postProcess"), "droplets_0.h5")
+        assert "cannot write" in res.out, res.tail()
+        left = sorted(p.name for p in (out / "drops" / "0").iterdir())
+        assert left == ["droplets.dat"], left
+    finally:
+        umount(out)
