@@ -5,9 +5,8 @@
 Description
     Every labelled step (as writeControl says, the start time included when it
     would label there; with sphFoam -postProcess every selected written time)
-    the fluid particles of the phase are
-    labelled into clusters: two are connected when at most connectionDistance x
-    dx apart. Clusters of fewer than minParticles particles are dismissed (and
+    the fluid particles of the phase are labelled into clusters: two are
+    connected when at most connectionDistance x dx apart. Clusters of fewer than minParticles particles are dismissed (and
     counted); the others are droplets. The definitions (volume, centre,
     velocity, equivalent diameter, sphericity, md5 key) are in
     dropletLabelling.H; the table is the same bit for bit on any rank count.
@@ -41,7 +40,10 @@ Description
     droplet (most particles) that touches the patch (one of its particles
     within the connection distance of a particle of the patch: wall or buffer
     particles carry their patch) or the region (one of its particles inside);
-    0 when none touches or without intactLength.
+    0 when none touches or without intactLength. Ties: the smallest id first.
+    Cost: about 1 us of CPU per particle of the phase and labelling (3D,
+    tests/bench/benchDroplets.C), a third of a 3D time step's: every 50 steps
+    it adds under 1 % to a run.
 
 Usage (system/controlDict)
     functions
