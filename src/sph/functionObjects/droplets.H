@@ -40,7 +40,8 @@ Description
     droplet (most particles) that touches the patch (one of its particles
     within the connection distance of a particle of the patch: wall or buffer
     particles carry their patch) or the region (one of its particles inside);
-    0 when none touches or without intactLength. Ties: the smallest id first.
+    0 when none touches or without intactLength (of two as large, the one with
+    the smaller smallest id).
     Cost: about 1 us of CPU per particle of the phase and labelling (3D,
     tests/bench/benchDroplets.C), a third of a 3D time step's: every 50 steps
     it adds under 1 % to a run.
