@@ -26,6 +26,12 @@ add_library(sphModels SHARED
     functionObjects/volumeProbes.C
     functionObjects/meshProjection.C
     functionObjects/meshProjectionSums.C
+    functionObjects/clusterLabelling.C
+    functionObjects/dropletLabelling.C
+    functionObjects/dropletOptions.C
+    functionObjects/dropletTableIO.C
+    functionObjects/droplets.C
+    functionObjects/sliceStatistics.C
     parallel/decomposition.C
     parallel/timeSelection.C
     parallel/Pstream.C
@@ -45,7 +51,7 @@ target_include_directories(sphModels PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/functionObjects
     ${CMAKE_CURRENT_SOURCE_DIR}/parallel
 )
-target_link_libraries(sphModels PUBLIC sphCore sphFoamMesh OpenMP::OpenMP_CXX PkgConfig::HDF5 MPI::MPI_CXX)
+target_link_libraries(sphModels PUBLIC sphCore sphFoamMesh OpenMP::OpenMP_CXX PkgConfig::HDF5 MPI::MPI_CXX PRIVATE OpenSSL::Crypto)
 
 # sphFoamMesh: OpenFOAM polyMesh reading (ASCII/binary, gzip) and point location
 add_library(sphFoamMesh SHARED

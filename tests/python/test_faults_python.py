@@ -27,8 +27,8 @@ PACKAGE = ROOT / "python" / "sph4foam"
 VALIDATION = ROOT / "tutorials" / "resources" / "validation"
 
 # every module with a command line (test_every_command_line_is_listed keeps this complete)
-MODULES = ["capillaryWave", "channel", "coflow", "damBreak", "droplet", "front", "massflow", "oscillation",
-           "outletReflection", "particles", "poiseuille", "rayleighPlateau", "rayleighTaylor", "runlog",
+MODULES = ["capillaryWave", "channel", "coflow", "damBreak", "droplet", "droplets", "front", "massflow",
+           "oscillation", "outletReflection", "particles", "poiseuille", "rayleighPlateau", "rayleighTaylor", "runlog",
            "robustness", "sameState", "stability"]
 
 TIMES = (0.0, 0.1, 0.2)
@@ -155,6 +155,8 @@ FAULTS = {
     "massflow-empty": ("massflow", "{empty}", ["{empty}/postProcessing/massFlow", "openBoundaryFlux"]),
     "massflow-cut": ("massflow", "{flow}", ["{flow}/postProcessing/massFlow/0/massFlow.dat", "line 4"]),
     "massflow-window": ("massflow", "{flowok} --t0 5 --t1 6", ["postProcessing/massFlow", "--t0"]),
+    "droplets-missing": ("droplets", "{missing}", ["{missing}/postProcessing/droplets", "droplets function object"]),
+    "droplets-name": ("droplets", "{empty} --name drops", ["{empty}/postProcessing/drops"]),
     # runlog, particles
     "runlog-missing": ("runlog", "{missing}", ["{missing}", "no such case"]),
     "runlog-nolog": ("runlog", "{empty}", ["{empty}/log.sphFoam"]),

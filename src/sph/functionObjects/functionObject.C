@@ -1,9 +1,11 @@
 #include "functionObject.H"
 #include "error.H"
+#include "droplets.H"
 #include "meshProjection.H"
 #include "openBoundaryFlux.H"
 #include "probes.H"
 #include "volumeProbes.H"
+#include "sliceStatistics.H"
 #include "Pstream.H"
 #include "runTime.H"
 
@@ -90,7 +92,10 @@ std::ofstream functionObject::openStream(const runState& s, const std::string& f
     return f;
 }
 
-std::vector<word> functionObject::types() { return {"openBoundaryFlux", "probes", "volumeProbes", "meshProjection"}; }
+std::vector<word> functionObject::types()
+{
+    return {"openBoundaryFlux", "probes", "volumeProbes", "meshProjection", "droplets", "sliceStatistics"};
+}
 
 std::unique_ptr<functionObject> functionObject::New(const word& name, const dictionary& d)
 {
@@ -99,6 +104,8 @@ std::unique_ptr<functionObject> functionObject::New(const word& name, const dict
     if (type == "probes") return std::make_unique<probes>(name, d);
     if (type == "volumeProbes") return std::make_unique<volumeProbes>(name, d);
     if (type == "meshProjection") return std::make_unique<meshProjection>(name, d);
+    if (type == "droplets") return std::make_unique<droplets>(name, d);
+    if (type == "sliceStatistics") return std::make_unique<sliceStatistics>(name, d);
     fatalIOError("Unknown function object type " + type, d.location("type"), d.scopedKey("type"), types());
 }
 

@@ -8,7 +8,9 @@ Description
         <case>/postProcessing/<name>/<startTime>/<file>
     as OpenFOAM does: '#' header lines, then one row per write (openBoundaryFlux:
     massFlow.dat, tab-separated; probes and volumeProbes: a file per field in
-    OpenFOAM's probes layout, probeFields.H).
+    OpenFOAM's probes layout, probeFields.H; droplets: an HDF5 table per
+    labelled step and droplets.dat, droplets.H; sliceStatistics: one long
+    table, sliceStatistics.H).
     A restart starts a new <startTime> directory, so nothing written before is
     overwritten; a file is appended and flushed after every row, so a killed run
     keeps every complete row.
@@ -25,7 +27,8 @@ Usage (system/controlDict)
     }
 
     | keyword       | description                                  | default  |
-    | type          | openBoundaryFlux, probes, volumeProbes       | -        |
+    | type          | openBoundaryFlux, probes, volumeProbes,      | -        |
+    |               | droplets, sliceStatistics                    |          |
     | writeControl  | timeStep, writeTime or runTime               | timeStep |
     | writeInterval | steps or seconds between rows                | 1        |
     | enabled       | switch the object off without removing it    | yes      |
