@@ -55,6 +55,7 @@ target_link_libraries(sphModels PUBLIC sphCore sphFoamMesh OpenMP::OpenMP_CXX Pk
 
 # sphFoamMesh: OpenFOAM polyMesh reading (ASCII/binary, gzip) and point location
 add_library(sphFoamMesh SHARED
+    foam/foamFile.C
     foam/polyMesh.C
     foam/cellLocator.C
     foam/foamFields.C
