@@ -10,7 +10,8 @@ Description
     massFlow.dat, tab-separated; probes and volumeProbes: a file per field in
     OpenFOAM's probes layout, probeFields.H; droplets: an HDF5 table per
     labelled step and droplets.dat, droplets.H; sliceStatistics: one long
-    table, sliceStatistics.H).
+    table, sliceStatistics.H; meshProjection writes OpenFOAM fields into the
+    time directories of its mesh case instead, meshProjection.H).
     A restart starts a new <startTime> directory, so nothing written before is
     overwritten; a file is appended and flushed after every row, so a killed run
     keeps every complete row.
@@ -28,7 +29,7 @@ Usage (system/controlDict)
 
     | keyword       | description                                  | default  |
     | type          | openBoundaryFlux, probes, volumeProbes,      | -        |
-    |               | droplets, sliceStatistics                    |          |
+    |               | meshProjection, droplets, sliceStatistics    |          |
     | writeControl  | timeStep, writeTime or runTime               | timeStep |
     | writeInterval | steps or seconds between rows                | 1        |
     | enabled       | switch the object off without removing it    | yes      |
