@@ -40,6 +40,7 @@ __all__ = [
     "sph_front",
     "sph_front_series",
     "cell_centres",
+    "cell_geometry",
     "vof_front_row",
     "vof_front",
     "vof_front_series",
@@ -166,8 +167,7 @@ def cell_centres(case_dir) -> np.ndarray:
     ``constant``.
     """
     case_dir = Path(case_dir)
-    mesh = case_dir / "constant" / "polyMesh"
-    if not (mesh / "points").is_file():
+    if not (case_dir / "constant" / "polyMesh" / "points").is_file():
         from foamlib import FoamFieldFile
 
         for d in ("0", "constant"):
@@ -175,7 +175,12 @@ def cell_centres(case_dir) -> np.ndarray:
             if c.is_file():
                 return np.asarray(FoamFieldFile(c).internal_field, dtype=float)
         raise FileNotFoundError(f"{case_dir}: no constant/polyMesh and no C field")
+    return cell_geometry(case_dir)[0]
 
+
+def cell_geometry(case_dir) -> tuple[np.ndarray, np.ndarray]:
+    """Cell centres (nCells, 3) and volumes (nCells,) from ``constant/polyMesh``."""
+    mesh = Path(case_dir) / "constant" / "polyMesh"
     points = np.asarray(_read_list(mesh / "points"), dtype=float)
     faces = _read_list(mesh / "faces")
     owner = np.asarray(_read_list(mesh / "owner"), dtype=np.int64).reshape(-1)
@@ -236,7 +241,7 @@ def cell_centres(case_dir) -> np.ndarray:
     good = np.abs(vol) > 1e-300
     cc[good] /= vol[good, None]
     cc[~good] = est[~good]
-    return cc
+    return cc, vol
 
 
 def _floor_row(centres: np.ndarray, vertical: int = 1) -> np.ndarray:

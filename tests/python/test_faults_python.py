@@ -27,7 +27,7 @@ PACKAGE = ROOT / "python" / "sph4foam"
 VALIDATION = ROOT / "tutorials" / "resources" / "validation"
 
 # every module with a command line (test_every_command_line_is_listed keeps this complete)
-MODULES = ["capillaryWave", "channel", "coflow", "damBreak", "droplet", "front", "massflow", "oscillation",
+MODULES = ["capillaryWave", "channel", "coflow", "compare", "damBreak", "droplet", "front", "massflow", "oscillation",
            "outletReflection", "particles", "poiseuille", "rayleighPlateau", "rayleighTaylor", "runlog",
            "robustness", "sameState", "stability"]
 
@@ -102,6 +102,11 @@ def inputs(tmp_path_factory):
     (d["unfinished"] / "log.sphFoam").write_text("Time = 0.1\nExecutionTime = 1 s  ClockTime = 1 s\n")
     d["noparams"] = _case(root / "noparams", (0.0,))
     (d["noparams"] / "system" / "parameters").write_text("wavelength 1;\namplitude 0.1;\n")
+    d["vof"] = root / "vof"                                        # an interFoam case written at 0.5 only
+    (d["vof"] / "constant" / "polyMesh").mkdir(parents=True)
+    (d["vof"] / "constant" / "polyMesh" / "points").write_text("0()\n")
+    (d["vof"] / "0.5").mkdir()
+    (d["vof"] / "0.5" / "alpha.water").write_text("internalField uniform 0;\n")
     d["file"] = root / "afile"
     d["file"].write_text("not a directory\n")
     return d
@@ -191,6 +196,16 @@ FAULTS = {
     "plateau-column": ("rayleighPlateau", "compare --case N={noparams} --sigma 1 --rho 1 --rho-gas 0.1 --mu 0.1 "
                        "--csv {validation}/rayleigh_plateau_dispersion.csv --column nosuch",
                        ["rayleigh_plateau_dispersion.csv", "nosuch"]),
+    # compare (sphCompare): cases, times and phases, before anything is projected or written
+    "compare-sph-missing": ("compare", "-sph {missing} -vof {vof}", ["{missing}", "no such case"]),
+    "compare-vof-missing": ("compare", "-sph {good} -vof {missing}", ["{missing}", "no such case"]),
+    "compare-vof-nomesh": ("compare", "-sph {good} -vof {empty}", ["{empty}", "polyMesh"]),
+    "compare-no-match": ("compare", "-sph {good} -vof {vof}", ["{vof}", "no SPH time matches"]),
+    "compare-phase": ("compare", "-sph {good} -vof {vof} -phase oil -field alpha.water",
+                      ["{good}/0/particles.hdf", "oil"]),
+    "compare-vof-field": ("compare", "-sph {good} -vof {vof} -phase light", ["{vof}", "alpha.light"]),
+    "compare-time": ("compare", "-sph {good} -vof {vof} -time 0,soon", ["-time", "soon"]),
+    "compare-no-sph-fields": ("compare", "-sph {good} -vof {vof} -noProject", ["{vof}", "no SPH time"]),
     # outletReflection, stability: argument values (nothing is built or run)
     "outlet-d1": ("outletReflection", "run --dir {root}/outlet --d1 20.5", ["--d1", "whole number"]),
     "outlet-window": ("outletReflection", "run --dir {root}/outlet --d2 5", ["d2 5.0", "d2 >= 5 w"]),
