@@ -3,14 +3,17 @@
 ::
 
     sphCompare -sph SPH_CASE -vof VOF_CASE [-phase water] [-field alpha.water]
-               [-time RANGES | -latestTime] [-tolerance 1e-8] [-noProject] [-out DIR]
-               [-picture T1,T2]
+               [-method kernel|deposit] [-time RANGES | -latestTime] [-tolerance 1e-8]
+               [-noProject] [-out DIR] [-picture T1,T2]
 
 1. Projection. The SPH volume fraction of the phase is put on the VOF mesh by
    ``sphFoam -postProcess -case SPH -dict <generated> -func sphCompare -time <matched>``, a
    ``meshProjection`` function object (meshCase VOF, phases (PHASE), fields (alpha),
-   fieldSuffix SPH) that writes ``VOF/<time>/alpha.<PHASE>SPH`` (-noProject: those files
-   are there already, e.g. written in-run by a meshProjection of the SPH case).
+   fieldSuffix SPH, method METHOD) that writes ``VOF/<time>/alpha.<PHASE>SPH`` (-noProject:
+   those files are there already, e.g. written in-run by a meshProjection of the SPH case).
+   The default method is kernel (sum W V_p at the cell centres): with about one particle
+   per cell the deposit (sum V_p / V_c) swings between 0 and 2 inside the liquid, and that
+   noise, not the flow, would make the L1 and put 0.5-contours inside the liquid.
 2. Times. An SPH write time is matched with the VOF time of the same name, else with the
    nearest VOF time within ``-tolerance`` seconds (default 1e-8: in effect, equal names);
    times without a partner are left out, and none at all is an error.
@@ -105,12 +108,12 @@ def sph_times(sph_case, phase: str) -> dict[str, float]:
     return {p.parent.name: float(p.parent.name) for _, p in series if p.parent.name != "."}
 
 
-def projection_dict(vof_case, phase: str) -> str:
+def projection_dict(vof_case, phase: str, method: str = "kernel") -> str:
     """The -dict file of sphFoam -postProcess: one meshProjection onto the VOF mesh."""
     return (f'FoamFile {{ version 2.0; format ascii; class dictionary; object {FUNC}Dict; }}\n'
             f'functions\n{{\n    {FUNC}\n    {{\n        type            meshProjection;\n'
             f'        meshCase        "{Path(vof_case).resolve()}";\n        phases          ({phase});\n'
-            f'        fields          (alpha);\n        fieldSuffix     SPH;\n'
+            f'        fields          (alpha);\n        fieldSuffix     SPH;\n        method          {method};\n'
             f'        writeControl    writeTime;\n    }}\n}}\n')
 
 
@@ -125,11 +128,11 @@ def _sphfoam() -> str:
     return found
 
 
-def project(sph_case, vof_case, phase: str, times: list[str]) -> None:
+def project(sph_case, vof_case, phase: str, times: list[str], method: str = "kernel") -> None:
     """Run the meshProjection of the SPH case onto the VOF mesh at the given SPH times."""
     with tempfile.TemporaryDirectory(prefix="sphCompare") as tmp:
         d = Path(tmp) / f"{FUNC}Dict"
-        d.write_text(projection_dict(vof_case, phase))
+        d.write_text(projection_dict(vof_case, phase, method))
         cmd = [_sphfoam(), "-postProcess", "-case", str(sph_case), "-dict", str(d), "-func", FUNC,
                "-time", ",".join(times)]
         env = dict(os.environ, WM_PROJECT_DIR=os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam"))
@@ -142,7 +145,7 @@ def project(sph_case, vof_case, phase: str, times: list[str]) -> None:
 
 
 def compare_case(sph_case, vof_case, phase="water", field=None, ranges=None, latest=False,
-                 tolerance=1e-8, do_project=True, out_dir=None, picture=None) -> list[dict]:
+                 tolerance=1e-8, do_project=True, out_dir=None, picture=None, method="kernel") -> list[dict]:
     """The whole comparison (module docstring); returns the rows of compare.csv."""
     from .front import cell_geometry
 
@@ -170,7 +173,7 @@ def compare_case(sph_case, vof_case, phase="water", field=None, ranges=None, lat
         raise cli.InputError(f"no SPH time matches a VOF time within {tolerance:g} s (SPH {list(sph)[:6]}, "
                              f"VOF {list(vof)[:6]})", vof_case, "write both at common times, or give -tolerance")
     if do_project:
-        project(sph_case, vof_case, phase, [s for s, _ in pairs])
+        project(sph_case, vof_case, phase, [s for s, _ in pairs], method)
     centres, volumes = cell_geometry(vof_case)
     n = volumes.size
     rows, fields = [], {}
@@ -221,6 +224,8 @@ def _parser():
     ap.add_argument("-vof", "--vof", required=True, help="the interFoam case (its mesh receives the SPH fields)")
     ap.add_argument("-phase", "--phase", default="water", help="the SPH phase (default water)")
     ap.add_argument("-field", "--field", default=None, help="the VOF volume fraction (default alpha.<phase>)")
+    ap.add_argument("-method", "--method", choices=("kernel", "deposit"), default="kernel",
+                    help="meshProjection's method (default kernel: see above)")
     g = ap.add_mutually_exclusive_group()
     g.add_argument("-time", "--time", default=None, help="times and ranges, OpenFOAM style: '0.05,0.1:0.2'")
     g.add_argument("-latestTime", "--latestTime", action="store_true", help="the latest matched time only")
@@ -241,7 +246,7 @@ def main(argv=None) -> int:
     ranges = parse_time_ranges(a.time) if a.time else None
     picture = [p.strip() for p in a.picture.split(",") if p.strip()] if a.picture else None
     rows = compare_case(a.sph, a.vof, a.phase, a.field, ranges, a.latestTime, a.tolerance,
-                        not a.noProject, a.out, picture)
+                        not a.noProject, a.out, picture, a.method)
     print(f"{'time':>8} {'L1':>9} {'L1_liq':>9} {'d_mean':>9} {'d_max':>9} {'front S/V':>17} {'height S/V':>17}")
     for r in rows:
         print(f"{r['time']:8.4g} {r['L1']:9.4f} {r['L1_liquid']:9.4f} {r['d_mean']:9.3g} {r['d_max']:9.3g} "
