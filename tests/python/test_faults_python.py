@@ -27,8 +27,9 @@ PACKAGE = ROOT / "python" / "sph4foam"
 VALIDATION = ROOT / "tutorials" / "resources" / "validation"
 
 # every module with a command line (test_every_command_line_is_listed keeps this complete)
-MODULES = ["capillaryWave", "channel", "coflow", "compare", "damBreak", "droplet", "front", "massflow", "oscillation",
-           "outletReflection", "particles", "poiseuille", "rayleighPlateau", "rayleighTaylor", "runlog",
+MODULES = ["capillaryWave", "channel", "coflow", "compare", "damBreak", "droplet", "droplets", "dropletsVOF",
+           "front", "massflow", "oscillation", "outletReflection", "particles", "poiseuille", "rayleighPlateau",
+           "rayleighTaylor", "runlog",
            "robustness", "sameState", "stability"]
 
 TIMES = (0.0, 0.1, 0.2)
