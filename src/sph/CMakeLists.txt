@@ -25,6 +25,10 @@ add_library(sphModels SHARED
     functionObjects/dropletTableIO.C
     functionObjects/droplets.C
     functionObjects/sliceStatistics.C
+    functionObjects/postProcessOptions.C
+    functionObjects/probeFields.C
+    functionObjects/probes.C
+    functionObjects/volumeProbes.C
     parallel/decomposition.C
     parallel/timeSelection.C
     parallel/Pstream.C
