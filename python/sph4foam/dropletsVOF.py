@@ -253,8 +253,8 @@ def _compare(a) -> int:
         raise cli.InputError(f"--periodic {a.periodic!r} is not made of x, y and z", None, "give e.g. --periodic xyz")
     if not a.mirror > 0:
         raise cli.InputError(f"--mirror {a.mirror:g} is not positive", None, "give the scene's size over the case's")
-    sph = sph_drops(a.sph, a.sph_name, a.box, a.periodic)
     vof = vof_drops(a.vof, a.vof_name, a.field, a.mirror)
+    sph = sph_drops(a.sph, a.sph_name, a.box, a.periodic)
     t_vof = [t for t, h in vof.items()]
     t = a.time if a.time is not None else max(t for t, h in vof.items() if h is not None)
     tv = min(t_vof, key=lambda x: abs(x - t))

@@ -108,6 +108,11 @@ def inputs(tmp_path_factory):
     (d["vof"] / "constant" / "polyMesh" / "points").write_text("0()\n")
     (d["vof"] / "0.5").mkdir()
     (d["vof"] / "0.5" / "alpha.water").write_text("internalField uniform 0;\n")
+    (d["vof"] / "0.7").mkdir()                                     # and at 0.7, with a drop histogram
+    (d["vof"] / "0.7" / "alpha.water").write_text("internalField uniform 0;\n")
+    (d["vof"] / "postProcessing" / "drops" / "0.7").mkdir(parents=True)
+    for f in ("diameter_count.xy", "diameter_volume_sum.xy"):
+        (d["vof"] / "postProcessing" / "drops" / "0.7" / f).write_text("0.05\t1\n0.15\t0\n")
     d["file"] = root / "afile"
     d["file"].write_text("not a directory\n")
     return d
@@ -207,6 +212,16 @@ FAULTS = {
     "compare-vof-field": ("compare", "-sph {good} -vof {vof} -phase light", ["{vof}", "alpha.light"]),
     "compare-time": ("compare", "-sph {good} -vof {vof} -time 0,soon", ["-time", "soon"]),
     "compare-no-sph-fields": ("compare", "-sph {good} -vof {vof} -noProject", ["{vof}", "no SPH time"]),
+    # dropletsVOF
+    "dvof-sph-missing": ("dropletsVOF", "compare --sph {missing} --vof {vof}", ["{missing}", "no such case"]),
+    "dvof-no-histogram": ("dropletsVOF", "compare --sph {good} --vof {vof} --field alpha.water --vof-name nosuch",
+                          ["{vof}/postProcessing/nosuch", "regionSizeDistribution"]),
+    "dvof-no-tables": ("dropletsVOF", "compare --sph {good} --vof {vof} --field alpha.water",
+                       ["{good}/postProcessing/drops", "droplet tables"]),
+    "dvof-periodic": ("dropletsVOF", "compare --sph {good} --vof {vof} --periodic xw --box 0 0 0 1 1 1",
+                      ["--periodic", "xw"]),
+    "dvof-box": ("dropletsVOF", "compare --sph {good} --vof {vof} --periodic z", ["--periodic needs --box"]),
+    "dvof-column": ("dropletsVOF", "column {empty}", ["{empty}", "0/alpha.liquid"]),
     # outletReflection, stability: argument values (nothing is built or run)
     "outlet-d1": ("outletReflection", "run --dir {root}/outlet --d1 20.5", ["--d1", "whole number"]),
     "outlet-window": ("outletReflection", "run --dir {root}/outlet --d2 5", ["d2 5.0", "d2 >= 5 w"]),
