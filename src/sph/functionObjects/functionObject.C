@@ -1,6 +1,7 @@
 #include "functionObject.H"
 #include "error.H"
 #include "droplets.H"
+#include "meshProjection.H"
 #include "openBoundaryFlux.H"
 #include "sliceStatistics.H"
 #include "probes.H"
@@ -91,7 +92,7 @@ std::ofstream functionObject::openStream(const runState& s, const std::string& f
     return f;
 }
 
-std::vector<word> functionObject::types() { return {"openBoundaryFlux", "droplets", "sliceStatistics", "probes", "volumeProbes"}; }
+std::vector<word> functionObject::types() { return {"openBoundaryFlux", "droplets", "sliceStatistics", "probes", "volumeProbes", "meshProjection"}; }
 
 std::unique_ptr<functionObject> functionObject::New(const word& name, const dictionary& d)
 {
@@ -101,6 +102,7 @@ std::unique_ptr<functionObject> functionObject::New(const word& name, const dict
     if (type == "sliceStatistics") return std::make_unique<sliceStatistics>(name, d);
     if (type == "probes") return std::make_unique<probes>(name, d);
     if (type == "volumeProbes") return std::make_unique<volumeProbes>(name, d);
+    if (type == "meshProjection") return std::make_unique<meshProjection>(name, d);
     fatalIOError("Unknown function object type " + type, d.location("type"), d.scopedKey("type"), types());
 }
 
