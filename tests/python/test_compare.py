@@ -1,7 +1,7 @@
 """sphCompare (sph4foam.compare) on known answers: synthetic alpha fields on a real blockMesh
 of the damBreak tank (20 x 10 cells, cell a/4), written as alpha.water and alpha.waterSPH;
 the projection itself (sphFoam -postProcess with meshProjection) is left out (-noProject)
-except in test_compare_projection_dambreak."""
+except in test_compare_projection_dambreak, which runs the whole chain."""
 
 from __future__ import annotations
 
@@ -150,3 +150,27 @@ def test_cli_no_project(mesh, tmp_path):
     assert not (vof / "0.3" / "alphaDiff").exists()
     assert (out / "compare.png").stat().st_size > 10000 and (out / "fields.png").stat().st_size > 10000
     assert not list(vof.rglob(".*tmp*"))
+
+
+def test_compare_projection_dambreak(mesh, tmp_path):
+    """The whole chain at t = 0: the a/10 dam-break column of sphSetParticles projected by
+    sphFoam -postProcess (meshProjection, kernel) onto the 20 x 10 mesh, against the exact
+    column a x 2a as alpha.water: front and height within a tenth of a cell (the kernel sum
+    is 1/2 at the particles' edge), L1 below a quarter of one cell row along the column's
+    outline (a shift by one cell would be the whole row)."""
+    from sphcase import dambreak_case, run
+
+    sph = dambreak_case(tmp_path / "sph")
+    run("sphSetParticles", sph)
+    case, c, v = mesh
+    vof = shutil.copytree(case, tmp_path / "vof")
+    _write(vof, "0", "alpha.water", _box(c, A, 2 * A))
+    out = tmp_path / "out"
+    assert compare_main(["-sph", str(sph), "-vof", str(vof), "-time", "0", "-out", str(out)]) == 0
+    from sph4foam.common.tables import read_table
+
+    t = read_table(out / "compare.csv", ("time", "L1", "front_sph", "height_sph"))
+    assert (vof / "0" / "alpha.waterSPH").is_file() and (vof / "0" / "alphaDiff").is_file()
+    assert abs(t["front_sph"][0] - A) < DX / 10 and abs(t["height_sph"][0] - 2 * A) < DX / 10
+    outline = (4 + 8) * DX * DX            # one cell row along the column's free sides
+    assert t["L1"][0] * (5 * A * 2.5 * A) < outline / 4
