@@ -51,7 +51,8 @@ import numpy as np
 
 from .common import cli
 from .common.foamfields import patch_types, read_cell_field, time_fields, write_scalar_field
-from .compareGeometry import column_height, floor_front, interface_distance, l1_difference
+from .compareGeometry import (column_height, floor_front, interface_distance, l1_difference, plane_axes,
+                              triangulation)
 from .particles import read_particles, particle_series
 
 __all__ = ["match_times", "parse_time_ranges", "projection_dict", "project", "compare_case", "main"]
@@ -176,11 +177,13 @@ def compare_case(sph_case, vof_case, phase="water", field=None, ranges=None, lat
         project(sph_case, vof_case, phase, [s for s, _ in pairs], method)
     centres, volumes = cell_geometry(vof_case)
     n = volumes.size
+    axes = plane_axes(centres)
+    tri = triangulation(centres[:, axes]) if axes else None
     rows, fields = [], {}
     for s_name, v_name in pairs:
         a_vof = read_cell_field(vof_case / v_name / field, n)
         a_sph = read_cell_field(vof_case / s_name / sph_field, n)
-        d_mean, d_max = interface_distance(centres, a_sph, a_vof)
+        d_mean, d_max = interface_distance(centres, a_sph, a_vof, tri=tri)
         l1, l1_liq = l1_difference(a_sph, a_vof, volumes)
         rows.append({"time": float(v_name), "sph_time": float(s_name), "L1": l1, "L1_liquid": l1_liq,
                      "d_mean": d_mean, "d_max": d_max,

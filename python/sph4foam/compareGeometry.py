@@ -9,7 +9,7 @@ import numpy as np
 
 from .front import _floor_row, vof_front_row
 
-__all__ = ["l1_difference", "plane_axes", "interface_lines", "curve_distance", "interface_distance",
+__all__ = ["l1_difference", "plane_axes", "triangulation", "interface_lines", "curve_distance", "interface_distance",
            "floor_front", "column_height"]
 
 
@@ -30,19 +30,25 @@ def plane_axes(centres) -> tuple[int, int] | None:
     return tuple(int(a) for a in np.nonzero(~flat)[0])
 
 
-def interface_lines(xy, alpha, level: float = 0.5) -> list[np.ndarray]:
-    """The ``level`` contour of cell values at points ``xy`` (n, 2): linear on the Delaunay
-    triangles of the points, without the triangles much longer than the cells (they would
-    bridge a concave boundary). A list of (m, 2) polylines."""
+def triangulation(xy):
+    """The Delaunay triangles of the points ``xy`` (n, 2), without the triangles much longer
+    than the cells (they would bridge a concave boundary). Built once per mesh: on a
+    structured mesh qhull takes about a second for 20 000 points."""
     import matplotlib.tri as mtri
-
-    from .common.plotting import pyplot
 
     xy = np.asarray(xy, dtype=float)
     tri = mtri.Triangulation(xy[:, 0], xy[:, 1])
     p = xy[tri.triangles]
     edges = np.linalg.norm(p - np.roll(p, 1, axis=1), axis=2)
     tri.set_mask(edges.max(axis=1) > 3.0 * np.median(edges.min(axis=1)))
+    return tri
+
+
+def interface_lines(tri, alpha, level: float = 0.5) -> list[np.ndarray]:
+    """The ``level`` contour of cell values at the points of ``tri`` (``triangulation``),
+    linear on its triangles: a list of (m, 2) polylines."""
+    from .common.plotting import pyplot
+
     plt = pyplot()
     fig, ax = plt.subplots()
     try:
@@ -93,16 +99,18 @@ def curve_distance(lines_a, lines_b, ds: float) -> tuple[float, float]:
     return float(both.mean()), float(both.max())
 
 
-def interface_distance(centres, a, b, level: float = 0.5) -> tuple[float, float]:
+def interface_distance(centres, a, b, level: float = 0.5, tri=None) -> tuple[float, float]:
     """``curve_distance`` of the ``level`` contours of cell fields a and b on a 2D mesh
-    (sampled at a tenth of the mean cell spacing); NaN on a 3D mesh."""
+    (sampled at a tenth of the mean cell spacing); NaN on a 3D mesh. ``tri``: the mesh's
+    ``triangulation`` of the in-plane centres, if already built."""
     axes = plane_axes(centres)
     if axes is None:
         return math.nan, math.nan
     xy = np.asarray(centres, dtype=float)[:, axes]
+    tri = tri if tri is not None else triangulation(xy)
     area = float(np.prod(np.ptp(xy, axis=0)))
     ds = 0.1 * math.sqrt(area / max(len(xy), 1))
-    return curve_distance(interface_lines(xy, a, level), interface_lines(xy, b, level), ds)
+    return curve_distance(interface_lines(tri, a, level), interface_lines(tri, b, level), ds)
 
 
 def floor_front(centres, alpha, level: float = 0.5, x0: float = 0.0) -> float:
