@@ -50,7 +50,7 @@ from pathlib import Path
 import numpy as np
 
 from .common import cli
-from .common.foamfields import patch_types, read_cell_field, time_fields, write_scalar_field
+from .common.foamfields import patch_types, read_cell_field, time_fields, write_atomic, write_scalar_field
 from .compareGeometry import (column_height, floor_front, interface_distance, l1_difference, plane_axes,
                               triangulation)
 from .particles import read_particles, particle_series
@@ -212,13 +212,9 @@ COLUMNS = ("time", "sph_time", "L1", "L1_liquid", "d_mean", "d_max", "front_sph"
 
 
 def _write_csv(path: Path, rows, sph_case, vof_case, field, sph_field) -> None:
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    with open(tmp, "w") as fh:
-        fh.write(f"# sphCompare: {sph_field} (SPH {sph_case}) against {field} (VOF {vof_case}); lengths in m\n")
-        fh.write(",".join(COLUMNS) + "\n")
-        for r in rows:
-            fh.write(",".join(f"{r[c]:.10g}" for c in COLUMNS) + "\n")
-    os.replace(tmp, path)
+    lines = [f"# sphCompare: {sph_field} (SPH {sph_case}) against {field} (VOF {vof_case}); lengths in m",
+             ",".join(COLUMNS)] + [",".join(f"{r[c]:.10g}" for c in COLUMNS) for r in rows]
+    write_atomic(path, "\n".join(lines) + "\n")
 
 
 def _parser():

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
 
+from .common.foamfields import write_atomic
 from .common.plotting import pyplot
 
 __all__ = ["write_comparison", "plot_comparison"]
@@ -15,23 +15,19 @@ __all__ = ["write_comparison", "plot_comparison"]
 def write_comparison(path, res: dict, series: dict) -> Path:
     """Per bin (the VOF's, full diameters): counts and volume fractions of both; the
     summary (N, volume, SMD) and the drop counts per time as '#' lines."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    with open(tmp, "w") as fh:
-        fh.write(f"# droplets against VOF at t = {res['time']:.10g}: SPH droplets in the bins of "
-                 "regionSizeDistribution (full diameters), volume-weighted\n")
-        for side in ("sph", "vof"):
-            fh.write(f"# {side}: N {res['N_' + side]}, volume {res['V_' + side]:.6g}, SMD {res['SMD_' + side]:.6g}\n")
-        if res["outside_sph"]:
-            fh.write(f"# sph: {res['outside_sph']} drops outside the bins (counted in N, not in the bins)\n")
-        for side in ("sph", "vof"):
-            fh.write(f"# drops per time, {side}: " + " ".join(
-                f"{t:g}:{n}" for t, n in zip(series["t_" + side], series["N_" + side])) + "\n")
-        fh.write("d_lo,d_hi,count_sph,count_vof,volume_fraction_sph,volume_fraction_vof\n")
-        for d, cs, cv, fs, fv in zip(res["d"], res["count_sph"], res["count_vof"], res["vfrac_sph"], res["vfrac_vof"]):
-            fh.write(f"{d - res['width'] / 2:.6g},{d + res['width'] / 2:.6g},{int(cs)},{int(cv)},{fs:.6g},{fv:.6g}\n")
-    os.replace(tmp, path)
-    return path
+    out = [f"# droplets against VOF at t = {res['time']:.10g}: SPH droplets in the bins of "
+           "regionSizeDistribution (full diameters), volume-weighted"]
+    for side in ("sph", "vof"):
+        out.append(f"# {side}: N {res['N_' + side]}, volume {res['V_' + side]:.6g}, SMD {res['SMD_' + side]:.6g}")
+    if res["outside_sph"]:
+        out.append(f"# sph: {res['outside_sph']} drops outside the bins (counted in N, not in the bins)")
+    for side in ("sph", "vof"):
+        out.append(f"# drops per time, {side}: " + " ".join(
+            f"{t:g}:{n}" for t, n in zip(series["t_" + side], series["N_" + side])))
+    out.append("d_lo,d_hi,count_sph,count_vof,volume_fraction_sph,volume_fraction_vof")
+    for d, cs, cv, fs, fv in zip(res["d"], res["count_sph"], res["count_vof"], res["vfrac_sph"], res["vfrac_vof"]):
+        out.append(f"{d - res['width'] / 2:.6g},{d + res['width'] / 2:.6g},{int(cs)},{int(cv)},{fs:.6g},{fv:.6g}")
+    return write_atomic(path, "\n".join(out) + "\n")
 
 
 def plot_comparison(path, res: dict, series: dict) -> Path:

@@ -14,7 +14,7 @@ import numpy as np
 
 from .cli import InputError
 
-__all__ = ["read_cell_field", "patch_types", "write_scalar_field", "time_fields", "plane_cells",
+__all__ = ["read_cell_field", "patch_types", "write_scalar_field", "write_atomic", "time_fields", "plane_cells",
            "CONSTRAINT_TYPES"]
 
 # patch types a field must repeat (the mesh's own constraint); any other patch gets zeroGradient
@@ -64,9 +64,16 @@ def write_scalar_field(path, values, patches: dict[str, str], note: str = "") ->
         lines += [f"    {name}", "    {", f"        type            {typ if typ in CONSTRAINT_TYPES else 'zeroGradient'};",
                   "    }"]
     lines += ["}", ""]
+    return write_atomic(path, "\n".join(lines))
+
+
+def write_atomic(path, text: str) -> Path:
+    """Write a text file through a hidden temporary beside it and a rename: a reader (or a
+    run that stops) never sees half a file."""
+    path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
     try:
-        tmp.write_text("\n".join(lines))
+        tmp.write_text(text)
         os.replace(tmp, path)
     finally:
         if tmp.exists():
