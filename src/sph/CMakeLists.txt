@@ -20,17 +20,18 @@ add_library(sphModels SHARED
     setup/latticeFill.C
     functionObjects/functionObject.C
     functionObjects/openBoundaryFlux.C
-    functionObjects/clusterLabelling.C
-    functionObjects/dropletLabelling.C
-    functionObjects/dropletTableIO.C
-    functionObjects/droplets.C
-    functionObjects/sliceStatistics.C
     functionObjects/postProcessOptions.C
     functionObjects/probeFields.C
     functionObjects/probes.C
     functionObjects/volumeProbes.C
     functionObjects/meshProjection.C
     functionObjects/meshProjectionSums.C
+    functionObjects/clusterLabelling.C
+    functionObjects/dropletLabelling.C
+    functionObjects/dropletOptions.C
+    functionObjects/dropletTableIO.C
+    functionObjects/droplets.C
+    functionObjects/sliceStatistics.C
     parallel/decomposition.C
     parallel/timeSelection.C
     parallel/Pstream.C

@@ -16,8 +16,9 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from dropletcase import (BLOB_A, BLOB_B, CHAIN, CUT_CHAIN, DX, FLOOR, PAIR, SLICES, decompose_dict, droplet_case,
-                         drops)
+from dropletcase import (BLOB_A, BLOB_B, CHAIN, CUT_CHAIN, DX, FLOOR, PAIR, SETUP_3D, SLICES, circle, decompose_dict,
+                         droplet_case, drops)
+from faults import expect_ok, run_python
 from sph4foam.droplets import droplet_key, droplet_tables, read_droplet_series, read_droplet_table
 from sph4foam.particles import KIND_FLUID, read_particles
 from sphcase import run, run_parallel
@@ -51,6 +52,44 @@ def test_two_blobs(tmp_path):
         assert 0.85 < t.sphericity[k] <= 1
         assert t.key[k] == droplet_key(t.droplet_ids(k))
     assert t.phase == "water" and t.dimension == 2 and t.dx == DX and t.intact_length == 0
+    res = expect_ok(run_python("droplets", str(case), "--name", "drops"))
+    assert "droplets_0.h5: t = 0, 2 droplets, 0 dismissed" in res.out, res.tail()
+
+
+def test_two_spheres_3d(tmp_path):
+    """3D: volumes n dx^3, d = (6V/pi)^(1/3), centres on the lattice's symmetry points."""
+    spheres = circle("a", 0.025, 0.05, 0.02, 0.05) + circle("b", 0.075, 0.05, 0.02, 0.05)
+    case = droplet_case(tmp_path / "c", spheres, drops().replace("axis (0 1 0)", "axis (0 0 1)"), setup=SETUP_3D)
+    t = read_droplet_table(_post(case) / "droplets_0.h5")
+    d = read_particles(case / "0" / "particles.hdf")
+    p = d["points"][d["point_data"]["kind"] == KIND_FLUID]
+    assert len(t) == 2 and t.dimension == 3
+    for k, x in enumerate((0.025, 0.075)):
+        n = int(np.sum(((p - (x, 0.05, 0.05))**2).sum(1) < 0.02**2))
+        assert t.n_particles[k] == n and n > 20
+        assert t.volume[k] == pytest.approx(n*0.01**3, rel=1e-12)
+        assert t.diameter[k] == pytest.approx(np.cbrt(6*t.volume[k]/np.pi), rel=1e-14)
+        assert t.diameter[k] == pytest.approx(0.04, rel=0.1)
+        assert np.allclose(t.centre[k], (x, 0.05, 0.05), atol=1e-12)
+        assert t.key[k] == droplet_key(t.droplet_ids(k))
+
+
+def test_sphericity_of_a_line(tmp_path):
+    """A row of 20 particles: d/2 = (20/pi)^(1/2) dx = 2.52 dx about its middle holds 6 of them."""
+    row = "    row { phase water; U (0 0 0); geometry { type box; min (0.05 0.071 0); max (0.15 0.074 0); } }\n"
+    case = droplet_case(tmp_path / "c", row, drops())
+    t = read_droplet_table(_post(case) / "droplets_0.h5")
+    assert list(t.n_particles) == [20]
+    assert t.sphericity[0] == pytest.approx(6/20, rel=1e-12)
+    assert t.diameter[0] == pytest.approx(np.sqrt(4*20/np.pi)*DX, rel=1e-12)
+
+
+def test_all_dismissed(tmp_path):
+    """minParticles above every cluster: an empty table (zero-length datasets), all counted."""
+    case = droplet_case(tmp_path / "c", BLOB_A + BLOB_B, drops().replace("minParticles 5", "minParticles 1000"))
+    t = read_droplet_table(_post(case) / "droplets_0.h5")
+    assert len(t) == 0 and len(t.ids) == 0 and list(t.offsets) == [0]
+    assert (t.n_dismissed, t.dismissed_particles) == (2, 2*_lattice_count(case, 0.07, 0.0725, 0.03))
 
 
 @pytest.mark.parametrize("chain,n", [(CHAIN, 1), (CUT_CHAIN, 2)])
@@ -63,6 +102,19 @@ def test_dumbbell(tmp_path, chain, n):
     if n == 1:
         assert t.sphericity[0] < 0.6                  # a dumbbell is far from round
         assert t.diameter[0] == pytest.approx(np.sqrt(4*t.volume[0]/np.pi), rel=1e-14)
+
+
+@pytest.mark.parametrize("region,axis,extent", [
+    ("region { type box; min (0.05 0.06 0); max (0.06 0.07 0); }", "(1 0 0)", 11*DX),   # blob A, across
+    ("region { type box; min (0.19 0.04 0); max (0.21 0.05 0); }", "(0 -2 0)", 10*DX),  # blob B, up (|axis| 2)
+    ("region { type box; min (0.5 0.5 0); max (0.6 0.6 0); }", "(1 0 0)", 0),          # nothing inside
+])
+def test_intact_length_region(tmp_path, region, axis, extent):
+    case = droplet_case(tmp_path / "c", BLOB_A + BLOB_B,
+                        drops().replace("patch tank;", region).replace("axis (0 1 0)", f"axis {axis}"))
+    t = read_droplet_table(_post(case) / "droplets_0.h5")
+    assert sum(t.touches) == (extent > 0)
+    assert t.intact_length == pytest.approx(extent, rel=1e-12, abs=1e-15)
 
 
 def _scipy_droplets(particles, cd, min_particles, patch):
@@ -122,7 +174,13 @@ def test_same_on_1_2_3_ranks(ranks):
         for f in files:
             assert filecmp.cmp(ref / f, other / f, shallow=False), f"{f} differs on {n} ranks"
     series = read_droplet_series(ref / "drops" / "0" / "droplets.dat")
-    assert np.all(series["nDroplets"] >= 2) and np.all(series["nDismissed"] >= 1)
+    assert np.all(series["nDroplets"] == 2) and np.all(series["nDismissed"] == 1)
+    # at the start: the pair dismissed, the 4 x 8 block on the floor touches the tank,
+    # its 4 rows 3 dx high
+    t = read_droplet_table(ref / "drops" / "0" / "droplets_0.h5")
+    assert (t.n_dismissed, t.dismissed_particles) == (1, 2) and series["dismissedParticles"][0] == 2
+    assert sum(t.touches) == 1 and t.n_particles[t.touches] == [32]
+    assert t.intact_length == pytest.approx(3*DX, rel=1e-12) and series["intactLength"][0] == pytest.approx(3*DX)
 
 
 @pytest.mark.parametrize("n", [2, 3])
@@ -175,6 +233,20 @@ def test_post_process_reproduces_in_run(ranks, tmp_path):
     assert "droplets_0.h5" in common
     for name in common:
         assert filecmp.cmp(in_run / "drops" / "0" / name, post / "drops" / "0" / name, shallow=False), name
+    # the slices of the start (the one labelled step every 4 that is also written)
+    rows = [(d / "slices" / "0" / "sliceStatistics.dat").read_text().splitlines() for d in (in_run, post)]
+    assert [r for r in rows[0] if r.startswith("0\t")] == [r for r in rows[1] if r.startswith("0\t")] != []
+
+
+def test_post_process_latest_time_only(ranks, tmp_path):
+    """-func dropsW -latestTime: one table, in postProcessing/dropsW/<latest>/, the in-run one's bytes."""
+    case = shutil.copytree(ranks[1], tmp_path / "c")
+    in_run = droplet_tables(case / "postProcessing" / "dropsW" / "0")[-1]
+    run("sphFoam", case, "-postProcess", "-func", "dropsW", "-latestTime")
+    post = case / "postProcessing" / "dropsW" / "0.003"
+    assert [p.name for p in droplet_tables(post)] == [in_run.name]
+    assert filecmp.cmp(in_run, post / in_run.name, shallow=False)
+    assert not (case / "postProcessing" / "drops" / "0.003").exists()
 
 
 def test_slice_statistics(ranks):

@@ -20,11 +20,13 @@ import pytest
 
 from sph4foam.particles import KIND_FLUID, read_particles, time_series
 from sphcase import CASES, copy_case, dambreak_case, run, run_parallel, write
+from test_parallel import SLABS, _clone, decompose_dict
 
 HEADER = "FoamFile {{ version 2.0; format ascii; class dictionary; object {}; }}\n"
 
-# the liquid cylinder: axis along z at (C, C), radius R, in a gas; lattice dx
-DX, L, LZ, C, R = 0.001, 0.04, 0.006, 0.02, 0.01
+# the liquid cylinder: axis along z at (C, C), radius R, in a gas, and a liquid sheet
+# SHEET thick along the side y = L; lattice dx
+DX, L, LZ, C, R, SHEET = 0.001, 0.04, 0.006, 0.02, 0.01, 0.003
 RI, RO = 0.006, 0.014
 
 
@@ -37,8 +39,9 @@ def read_probe_file(path: Path):
     return a[:, 0], a[:, 1:]
 
 
-def cylinder_case(root: Path) -> Path:
-    """A 3D periodic box (L x L x LZ) with a liquid cylinder of radius R along z, in gas."""
+def cylinder_case(root: Path, dx: float = DX, lz: float = LZ) -> Path:
+    """A 3D periodic box (L x L x lz) with a liquid cylinder of radius R along z and a
+    liquid sheet along y = L, in gas, on a lattice of spacing dx."""
     case = root / "cylinder"
     for d in ("system", "constant"):
         (case / d).mkdir(parents=True)
@@ -55,11 +58,12 @@ def cylinder_case(root: Path) -> Path:
           "gas { rho0 1; nu 1e-5; c 10; gamma 1; pBack 0; }\nviscosity cleary;\n")
     # the lattice at (i + 1/2) dx: cell faces on multiples of dx
     write(case, "system/sphSetParticlesDict", HEADER.format("sphSetParticlesDict") +
-          f"dimension 3; dx {DX}; origin (0 0 0);\n"
-          f"domain {{ min (0 0 0); max ({L} {L} {LZ}); periodic (x y z); }}\n"
+          f"dimension 3; dx {dx}; origin (0 0 0);\n"
+          f"domain {{ min (0 0 0); max ({L} {L} {lz}); periodic (x y z); }}\n"
           "fluids {\n"
           f"  jet {{ phase liquid; geometry {{ type cylinder; point1 ({C} {C} -1); point2 ({C} {C} 1); "
           f"radius {R}; }} }}\n"
+          f"  sheet {{ phase liquid; geometry {{ type box; min (-1 {L - SHEET} -1); max (1 1 1); }} }}\n"
           "  gas { phase gas; geometry { type box; min (-1 -1 -1); max (1 1 1); } }\n}\n")
     return case
 
@@ -83,13 +87,14 @@ def cylinder(tmp_path_factory):
             core {{ type box; min (0.016 0.016 0); max (0.024 0.024 {LZ}); }}
             corner {{ type box; min (0 0 0); max (0.004 0.004 {LZ}); }}
             cut {{ type slice; point ({C} {C} 0.003); normal (0 0 1); thickness 0.002; }}
+            oblique {{ type slice; point ({C} {C} 0.003); normal (1 2 3); thickness 0.004; }}
         }}
     }}
     points
     {{
         type probes;
         fields (alpha.liquid U.liquid p);
-        probeLocations (({C} {C} 0.003) (0.002 0.002 0.003) ({C + R} {C} 0.003));
+        probeLocations (({C} {C} 0.003) (0.002 0.008 0.003) ({C + R} {C} 0.003) ({C} 0 0.003) ({C} {L} 0.003));
     }}
     """))
     run("sphSetParticles", case)
@@ -116,11 +121,31 @@ def test_ring_probe_reads_the_liquid_cylinder(cylinder):
     exact = (R**2 - RI**2)/(RO**2 - RI**2)
     print(f"ring alpha {alpha[0, 0]:.6f}, exact {exact}, error {alpha[0, 0]/exact - 1:+.2%}")
     assert alpha[0, 0] == pytest.approx(exact, rel=0.03)
-    # the slice across the column: the liquid's area fraction pi R^2 / L^2, the count of
-    # the lattice points in the circle R = 10 dx (about 314)
+    # the slice across the column: the liquid's area fraction (pi R^2 + SHEET L)/L^2, the
+    # count of the lattice points in the circle R = 10 dx (about 314) and in the sheet (exact)
     slab = (np.abs(x[:, 2] - 0.003) < 0.001) & liquid
     assert alpha[0, 3] == pytest.approx(vol[slab].sum()/(L*L*0.002), rel=1e-9)
-    assert alpha[0, 3] == pytest.approx(math.pi*R**2/L**2, rel=0.03)
+    assert alpha[0, 3] == pytest.approx((math.pi*R**2 + SHEET*L)/L**2, rel=0.03)
+
+
+def test_oblique_slice_volume(cylinder):
+    """A slab with normal (1 2 3) through the thin box (clipped by its faces z = 0 and LZ):
+    liquid and gas fill it, so their fractions add up to the particles' volume in it over
+    the slab's analytic volume, 1 to the lattice's count of the points between the planes
+    (measured below 1 %)."""
+    _, liquid = read_probe_file(cylinder / "postProcessing/rings/0/alpha.liquid")
+    _, gas = read_probe_file(cylinder / "postProcessing/rings/0/alpha.gas")
+    total = liquid[0, 4] + gas[0, 4]
+    print(f"oblique slice: alpha sum {total:.5f}")
+    assert total == pytest.approx(1, rel=0.01)
+    # its volume, by a Monte-Carlo estimate independent of the formula (0.3 % at 2e6 samples)
+    header = (cylinder / "postProcessing/rings/0/p.liquid").read_text().splitlines()[4]
+    volume = float(header.split()[-1])
+    rng = np.random.default_rng(1)
+    x = rng.random((2_000_000, 3))*[L, L, LZ]
+    n = np.array([1, 2, 3])/math.sqrt(14)
+    inside = np.abs((x - [C, C, 0.003]) @ n) < 0.002
+    assert volume == pytest.approx(inside.mean()*L*L*LZ, rel=0.01)
 
 
 def test_boxes_in_a_uniform_block_read_one_and_zero(cylinder):
@@ -135,6 +160,9 @@ def test_boxes_in_a_uniform_block_read_one_and_zero(cylinder):
     # point probes: on the axis all liquid, in the corner none, on the surface a mixture
     _, a = read_probe_file(cylinder / "postProcessing/points/0/alpha.liquid")
     assert a[0, 0] == 1 and a[0, 1] == 0 and 0.3 < a[0, 2] < 0.7
+    # on the periodic sides y = 0 and y = L: the sheet on one side, gas on the other, seen
+    # alike from both (without the images y = 0 would read 0 and y = L 1)
+    assert 0.3 < a[0, 3] < 0.7 and a[0, 3] == pytest.approx(a[0, 4], rel=1e-12)
     _, u = read_probe_file(cylinder / "postProcessing/points/0/U.liquid")
     assert np.all(u[0, :3] == 0) and np.all(np.isnan(u[0, 3:6]))
 
@@ -142,8 +170,8 @@ def test_boxes_in_a_uniform_block_read_one_and_zero(cylinder):
 def test_probe_files_in_openfoam_layout(cylinder):
     text = (cylinder / "postProcessing/points/0/U.liquid").read_text().splitlines()
     assert text[0] == f"# Probe 0 ({C} {C} 0.003)"
-    assert text[3].split() == ["#", "Probe", "0", "1", "2"] and text[4].split() == ["#", "Time"]
-    assert text[5].split()[:4] == ["0", "(0", "0", "0)"]
+    assert text[5].split() == ["#", "Probe", "0", "1", "2", "3", "4"] and text[6].split() == ["#", "Time"]
+    assert text[7].split()[:4] == ["0", "(0", "0", "0)"]
     ring = (cylinder / "postProcessing/rings/0/alpha.liquid").read_text().splitlines()
     assert ring[0].startswith("# Region 0 ring annulus volume ")
 
@@ -193,19 +221,13 @@ def _files(case: Path) -> dict[str, bytes]:
             if p.is_file()}
 
 
-def test_one_and_two_ranks_write_the_same_bytes(dambreak, tmp_path):
-    par = tmp_path / "np2"
-    shutil.copytree(dambreak.parent, par)
-    par = par / dambreak.name
-    for t, p in time_series(par):
-        if t > 0:
-            shutil.rmtree(p.parent)
+@pytest.mark.parametrize("n, method", [(2, "simple"), (3, "rcb")])
+def test_ranks_write_the_same_bytes(dambreak, n, method):
+    par = _clone(dambreak, f"np{n}")
     shutil.rmtree(par / "postProcessing")
-    write(par, "system/decomposeParDict", "FoamFile { version 2.0; format ascii; class dictionary; "
-          "object decomposeParDict; }\nnumberOfSubdomains 2;\nmethod simple;\n"
-          "simpleCoeffs { n (2 1 1); delta 0.001; }\n")
-    log = run_parallel("sphFoam", par, 2)
-    assert "Ranks: 2" in log and "functionObject steps: " in log
+    decompose_dict(par, n, method, SLABS[n] if method == "simple" else "")
+    log = run_parallel("sphFoam", par, n)
+    assert f"Ranks: {n}" in log and "functionObject steps: " in log
     serial, parallel = _files(dambreak), _files(par)
     assert len(serial) == 8 and serial.keys() == parallel.keys()
     for k in serial:
@@ -252,3 +274,44 @@ def test_func_dict_time_select(dambreak, tmp_path):
     # the same point in the controlDict's pts reads the same pressure
     _, p_pts = read_probe_file(dambreak / "postProcessing/pts/0/p")
     assert p_abs[:, 0].tolist() == p_pts[:, 0].tolist()
+
+
+
+def _openfoam_layout(line: str) -> str:
+    """The row rebuilt by OpenFOAM's probes rule (v1912, writePrecision 10): each entry in a
+    field of 17 (precision + 7), right-aligned, separated by one space; a vector's width is
+    that of its '(' only."""
+    import re
+    items = re.findall(r"\([^)]*\)|\S+", line)
+    out = [items[0].rjust(17)]
+    for it in items[1:]:
+        out.append(" " + ("(".rjust(17) + it[1:] if it.startswith("(") else it.rjust(17)))
+    return "".join(out)
+
+
+def test_layout_matches_openfoam_probes(dambreak, tmp_path):
+    """interFoam's own probes (the damBreak tutorial at 20 x 10 cells, two steps,
+    writePrecision 10) and this project's: the same header lines and the same row layout."""
+    import subprocess
+    from sphcase import TUTORIALS, env
+    case = tmp_path / "interFoam"
+    shutil.copytree(TUTORIALS / "damBreak/interFoam", case)
+    write(case, "system/blockMeshDict.quick", "nx 20; ny 10;\n")
+    shutil.copytree(case / "0.orig", case / "0")
+    cd = case / "system/controlDict"
+    cd.write_text(cd.read_text().replace("functions", "unusedFunctions", 1) +
+                  "\nendTime 0.0002; writePrecision 10;\n" + functions_dict(
+                      "pts { type probes; libs (\"libsampling.so\"); fields (alpha.water U); "
+                      "probeLocations ((0.02 0.02 0.0007) (0.2 0.13 0.0007)); }"))
+    for tool in ("blockMesh", "setFields", "interFoam"):
+        r = subprocess.run([tool, "-case", str(case)], env=env(), capture_output=True, text=True)
+        assert r.returncode == 0, tool + r.stdout[-2000:] + r.stderr[-2000:]
+    for field in ("U", "alpha.water"):
+        theirs = (case / "postProcessing/pts/0" / field).read_text().splitlines()
+        ours = (dambreak / "postProcessing/pts/0" / field).read_text().splitlines()
+        assert theirs[0] == "# Probe 0 (0.02 0.02 0.0007)" and ours[0] == "# Probe 0 (0.02 0.02 0)"
+        # theirs 2 probes, ours 3: their title lines, then "# Time", agree as far as theirs goes
+        assert ours[3].startswith(theirs[2]) and ours[4] == theirs[3] == "#" + "Time".rjust(16)
+        assert theirs[2] == "#" + "Probe".rjust(16) + "".join(" " + str(k).rjust(17) for k in range(2))
+        for line in theirs[4:] + ours[5:]:
+            assert line == _openfoam_layout(line), line

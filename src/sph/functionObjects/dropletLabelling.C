@@ -1,23 +1,20 @@
 #include "dropletLabelling.H"
 #include "clusterLabelling.H"
 #include "error.H"
+#include "kernels.H"
 #include "Pstream.H"
 
 #include <openssl/evp.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
-#include <numeric>
 
 namespace sph
 {
 
 namespace
 {
-
-constexpr scalar pi = 3.14159265358979323846;
 
 //- A particle of the phase (or of the intactLength patch: anchor) as it travels between ranks
 struct dropletParticle
@@ -28,43 +25,29 @@ struct dropletParticle
     Vec3 pos() const { return Vec3(x, y, z); }
 };
 
-template<class T>
-std::vector<char> toBytes(const std::vector<T>& v)
-{
-    std::vector<char> b(v.size()*sizeof(T));
-    if (!b.empty()) std::memcpy(b.data(), v.data(), b.size());
-    return b;
-}
-
-template<class T>
-std::vector<T> fromBytes(const std::vector<char>& b)
-{
-    std::vector<T> v(b.size()/sizeof(T));
-    if (!v.empty()) std::memcpy(v.data(), b.data(), v.size()*sizeof(T));
-    return v;
-}
-
 //- Equivalent diameter of a volume (2D: of an area per unit depth)
 scalar equivalentDiameter(scalar V, int dim)
 {
-    return dim == 2 ? std::sqrt(4*V/pi) : std::cbrt(6*V/pi);
+    return dim == 2 ? std::sqrt(4*V/kernels::pi) : std::cbrt(6*V/kernels::pi);
 }
 
-//- One cluster's row from its particles sorted by id (the order of every sum)
-dropletRow makeRow(const dropletParticle* p, std::size_t n, const dropletOptions& o, int dim)
+//- One cluster's row from its particles all[idx[0..n)], sorted by id (the order of every sum)
+dropletRow makeRow(const std::vector<dropletParticle>& all, const std::uint32_t* idx, std::size_t n,
+                   const dropletOptions& o, int dim)
 {
+    auto p = [&](std::size_t k) -> const dropletParticle& { return all[idx[k]]; };
     dropletRow r;
-    r.minId = p[0].id;
+    r.minId = p(0).id;
     r.n = label(n);
     Vec3 mx, mu;
     for (std::size_t k = 0; k < n; ++k)
     {
-        r.V += p[k].V;
-        r.M += p[k].m;
-        mx += p[k].m*p[k].pos();
-        mu += p[k].m*Vec3(p[k].ux, p[k].uy, p[k].uz);
-        r.touches = r.touches || p[k].touch;
-        r.ids.push_back(p[k].id);
+        r.V += p(k).V;
+        r.M += p(k).m;
+        mx += p(k).m*p(k).pos();
+        mu += p(k).m*Vec3(p(k).ux, p(k).uy, p(k).uz);
+        r.touches = r.touches || p(k).touch;
+        r.ids.push_back(p(k).id);
     }
     r.centre = mx/r.M;
     r.U = mu/r.M;
@@ -77,10 +60,10 @@ dropletRow makeRow(const dropletParticle* p, std::size_t n, const dropletOptions
     r.sMax = -r.sMin;
     for (std::size_t k = 0; k < n; ++k)
     {
-        Vec3 rel = p[k].pos() - r.centre;
+        Vec3 rel = p(k).pos() - r.centre;
         if (dim == 2) rel.z = 0;
-        if (dot(rel, rel) <= R2) inside += p[k].V;
-        const scalar s = dot(p[k].pos(), a);
+        if (dot(rel, rel) <= R2) inside += p(k).V;
+        const scalar s = dot(p(k).pos(), a);
         r.sMin = std::min(r.sMin, s);
         r.sMax = std::max(r.sMax, s);
     }
@@ -143,24 +126,21 @@ ghostExchange exchangeGhosts(std::vector<dropletParticle>& liquid, std::vector<d
     };
     ghostExchange g;
     g.sent.resize(nP);
-    std::vector<std::vector<char>> send(nP);
+    std::vector<std::vector<dropletParticle>> send(nP);
     const std::size_t nLiquid = liquid.size(), nAnchor = anchors.size();
     for (int r = 0; r < nP; ++r)
     {
         if (r == me) continue;
-        std::vector<dropletParticle> out;
         for (std::size_t i = 0; i < nLiquid; ++i)
-            if (near(liquid[i], r)) { g.sent[r].push_back(std::uint32_t(i)); out.push_back(liquid[i]); }
-        for (std::size_t i = 0; i < nAnchor; ++i) if (near(anchors[i], r)) out.push_back(anchors[i]);
-        send[r] = toBytes(out);
+            if (near(liquid[i], r)) { g.sent[r].push_back(std::uint32_t(i)); send[r].push_back(liquid[i]); }
+        for (std::size_t i = 0; i < nAnchor; ++i) if (near(anchors[i], r)) send[r].push_back(anchors[i]);
     }
-    const auto recv = Pstream::allToAllBytes(send);
+    const auto recv = Pstream::allToAll(send);
     g.ghostStart.assign(nP + 1, liquid.size());
     for (int r = 0; r < nP; ++r)
     {
         g.ghostStart[r] = liquid.size();
-        for (const auto& p : fromBytes<dropletParticle>(recv[r]))
-            (p.anchor ? anchors : liquid).push_back(p);
+        for (const auto& p : recv[r]) (p.anchor ? anchors : liquid).push_back(p);
     }
     g.ghostStart[nP] = liquid.size();
     return g;
@@ -174,15 +154,13 @@ void mergeLabels(const ghostExchange& g, const std::vector<std::uint32_t>& comp,
     for (;;)
     {
         // to rank r: the labels of what r holds as ghosts, then of r's ghosts here
-        std::vector<std::vector<char>> send(nP);
+        std::vector<std::vector<label>> send(nP);
         for (int r = 0; r < nP; ++r)
         {
-            std::vector<label> v;
-            for (std::uint32_t i : g.sent[r]) v.push_back(lab[comp[i]]);
-            for (std::size_t i = g.ghostStart[r]; i < g.ghostStart[r + 1]; ++i) v.push_back(lab[comp[i]]);
-            send[r] = toBytes(v);
+            for (std::uint32_t i : g.sent[r]) send[r].push_back(lab[comp[i]]);
+            for (std::size_t i = g.ghostStart[r]; i < g.ghostStart[r + 1]; ++i) send[r].push_back(lab[comp[i]]);
         }
-        const auto recv = Pstream::allToAllBytes(send);
+        const auto recv = Pstream::allToAll(send);
         long long changed = 0;
         auto lower = [&](std::size_t i, label v)
         {
@@ -190,7 +168,7 @@ void mergeLabels(const ghostExchange& g, const std::vector<std::uint32_t>& comp,
         };
         for (int r = 0; r < nP; ++r)
         {
-            const std::vector<label> v = fromBytes<label>(recv[r]);
+            const std::vector<label>& v = recv[r];
             const std::size_t nG = g.ghostStart[r + 1] - g.ghostStart[r];
             for (std::size_t k = 0; k < nG && k < v.size(); ++k) lower(g.ghostStart[r] + k, v[k]);
             for (std::size_t k = 0; k < g.sent[r].size() && nG + k < v.size(); ++k) lower(g.sent[r][k], v[nG + k]);
@@ -234,12 +212,21 @@ scalar dropletFrame::intactLength() const
     return best ? best->sMax - best->sMin : 0;
 }
 
-dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
+namespace
+{
+
+//- This rank's share of the clusters, every particle with its label: the clusters
+//  that cross no processor boundary and those whose home rank this is
+std::vector<dropletParticle> clustersToSum(const runState& s, const dropletOptions& o)
 {
     const int dim = s.model.dim, nP = Pstream::nProcs();
     const scalar d = o.connectionDistance*s.model.dx;
     std::vector<dropletParticle> liquid, anchors;
     const particleFields& P = s.P;
+    std::size_t nMine = 0;
+    for (std::size_t i = 0; i < P.nOwned; ++i)
+        nMine += P.kind[i] == std::int32_t(particleKind::fluid) && P.phase[i] == o.phase;
+    liquid.reserve(nMine);
     for (std::size_t i = 0; i < P.nOwned; ++i)
     {
         dropletParticle p;
@@ -264,51 +251,74 @@ dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
     if (Pstream::parRun()) g = exchangeGhosts(liquid, anchors, d, dim);
 
     // local components, labelled by their smallest id, then merged over the ranks
-    const std::vector<Vec3> x = positions(liquid);
-    const pointBins bins(x, d, dim);
     std::uint32_t nComp = 0;
-    const std::vector<std::uint32_t> comp = connectedComponents(bins, liquid.size(), nComp);
+    std::vector<std::uint32_t> comp;
+    {
+        const std::vector<Vec3> x = positions(liquid);
+        comp = connectedComponents(pointBins(x, d, dim), liquid.size(), nComp);
+        if (o.patch >= 0)
+        {
+            const std::vector<Vec3> xa = positions(anchors);
+            const std::vector<std::uint8_t> near = nearAny(x, pointBins(xa, d, dim));
+            for (std::size_t i = 0; i < nOwnLiquid; ++i) liquid[i].touch = liquid[i].touch || near[i];
+        }
+    }
     std::vector<label> lab(nComp, std::numeric_limits<label>::max());
     for (std::size_t i = 0; i < liquid.size(); ++i) lab[comp[i]] = std::min(lab[comp[i]], liquid[i].id);
     if (Pstream::parRun()) mergeLabels(g, comp, lab);
-    if (o.patch >= 0)
-    {
-        const std::vector<Vec3> xa = positions(anchors);
-        const pointBins anchorBins(xa, d, dim);
-        for (std::size_t i = 0; i < nOwnLiquid; ++i)
-            anchorBins.forNear(x[i], [&](std::uint32_t) { liquid[i].touch = 1; });
-    }
 
-    // every cluster's particles to its home rank (label mod nProcs)
+    // a cluster that crosses no processor boundary (no ghost in it, none of it sent
+    // as a ghost) is whole here; the others go to a home rank (label mod nProcs)
+    std::vector<std::uint8_t> shared(nComp, 0);
+    for (std::size_t i = nOwnLiquid; i < liquid.size(); ++i) shared[comp[i]] = 1;
+    for (const auto& sent : g.sent) for (std::uint32_t i : sent) shared[comp[i]] = 1;
+    // the clusters kept here move to the front of liquid (no copy), the ghosts are dropped
     std::vector<std::vector<dropletParticle>> out(nP);
+    std::size_t keep = 0;
     for (std::size_t i = 0; i < nOwnLiquid; ++i)
     {
         liquid[i].label_ = lab[comp[i]];
-        out[std::size_t(liquid[i].label_ % nP)].push_back(liquid[i]);
+        if (shared[comp[i]]) out[std::size_t(liquid[i].label_ % nP)].push_back(liquid[i]);
+        else liquid[keep++] = liquid[i];
     }
-    std::vector<dropletParticle> home;
+    liquid.resize(keep);
+    std::vector<dropletParticle> home = std::move(liquid);
     if (Pstream::parRun())
     {
-        std::vector<std::vector<char>> send(nP);
-        for (int r = 0; r < nP; ++r) send[r] = toBytes(out[r]);
-        for (const auto& b : Pstream::allToAllBytes(send))
-        {
-            const auto v = fromBytes<dropletParticle>(b);
-            home.insert(home.end(), v.begin(), v.end());
-        }
+        for (const auto& v : Pstream::allToAll(out)) home.insert(home.end(), v.begin(), v.end());
     }
-    else home = std::move(out[0]);
-    std::sort(home.begin(), home.end(), [](const dropletParticle& a, const dropletParticle& b)
-              { return a.label_ != b.label_ ? a.label_ < b.label_ : a.id < b.id; });
+    return home;
+}
+
+} // namespace
+
+dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
+{
+    const int dim = s.model.dim, nP = Pstream::nProcs();
+    // the labelling's work arrays are gone when this returns
+    const std::vector<dropletParticle> home = clustersToSum(s, o);
+    // by label, then by id: two stable radix sorts (linear, unlike a comparison sort)
+    std::vector<std::uint32_t> order(home.size());
+    {
+        std::vector<std::uint64_t> byId(home.size()), byLabel(home.size());
+        for (std::size_t i = 0; i < home.size(); ++i)
+        {
+            byId[i] = std::uint64_t(home[i].id);
+            byLabel[i] = std::uint64_t(home[i].label_);
+            order[i] = std::uint32_t(i);
+        }
+        order = radixSorted(byLabel, radixSorted(byId, std::move(order)));
+    }
 
     dropletFrame f;
     std::vector<char> rowBytes;
     std::vector<dropletRow> rows;
+    auto labelAt = [&](std::size_t k) { return home[order[k]].label_; };
     for (std::size_t b = 0, e = 0; b < home.size(); b = e)
     {
-        while (e < home.size() && home[e].label_ == home[b].label_) ++e;
+        while (e < home.size() && labelAt(e) == labelAt(b)) ++e;
         if (label(e - b) < o.minParticles) { ++f.nDismissed; f.nDismissedParticles += label(e - b); continue; }
-        dropletRow r = makeRow(home.data() + b, e - b, o, dim);
+        dropletRow r = makeRow(home, order.data() + b, e - b, o, dim);
         if (Pstream::parRun()) packRow(rowBytes, r);
         else rows.push_back(std::move(r));
     }
@@ -327,65 +337,6 @@ dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
     std::sort(rows.begin(), rows.end(), [](const dropletRow& a, const dropletRow& b) { return a.minId < b.minId; });
     f.rows = std::move(rows);
     return f;
-}
-
-} // namespace sph
-
-namespace sph
-{
-
-dropletOptions dropletOptions::read(const dictionary& d, bool withIntactLength)
-{
-    dropletOptions o;
-    o.dict_ = d;
-    o.phaseName = d.get<word>("phase");
-    o.connectionDistance = d.getOrDefault<scalar>("connectionDistance", 1.5);
-    if (!(o.connectionDistance > 0) || o.connectionDistance > 100)
-        fatalIOError("connectionDistance is the largest distance of two connected particles in units of dx: "
-                     "give a value in (0, 100], e.g. 1.5", d.location("connectionDistance"),
-                     d.scopedKey("connectionDistance"));
-    o.minParticles = d.getOrDefault<label>("minParticles", 5);
-    if (o.minParticles < 1)
-        fatalIOError("minParticles is the smallest particle count of a droplet: give a whole number >= 1 "
-                     "(1 keeps every cluster)", d.location("minParticles"), d.scopedKey("minParticles"));
-    if (withIntactLength && d.found("intactLength"))
-    {
-        const dictionary& il = d.subDict("intactLength");
-        il.checkKeys({"patch", "region", "axis"});
-        o.intact = true;
-        if (il.found("patch") == il.isDict("region"))
-            fatalIOError("intactLength needs one of 'patch NAME;' (a wall or open boundary of "
-                         "system/sphSetParticlesDict) or 'region { type ...; }' (a geometry), not both",
-                         il.location(), il.scopedKey(il.found("patch") ? "patch" : "region"));
-        if (il.found("patch")) o.patchName = il.get<word>("patch");
-        o.axis = il.get<Vec3>("axis");
-        if (!(mag(o.axis) > 0) || !std::isfinite(mag(o.axis)))
-            fatalIOError("axis is the direction along which the intact length is measured: give a non-zero "
-                         "vector, e.g. (0 0 1)", il.location("axis"), il.scopedKey("axis"));
-    }
-    return o;
-}
-
-void dropletOptions::resolve(const sphModel& model)
-{
-    phase = model.phaseIndex(phaseName);
-    if (phase < 0)
-    {
-        std::vector<std::string> names;
-        for (const auto& ph : model.phases) names.push_back(ph.name);
-        fatalIOError("phase '" + phaseName + "' is not a phase of constant/phaseProperties",
-                     dict_.location("phase"), dict_.scopedKey("phase"), names);
-    }
-    if (!intact) return;
-    const dictionary& il = dict_.subDict("intactLength");
-    if (!patchName.empty())
-    {
-        patch = model.patchIndex(patchName);
-        if (patch < 0)
-            fatalIOError("patch '" + patchName + "' is not a wall or open boundary of system/sphSetParticlesDict",
-                         il.location("patch"), il.scopedKey("patch"), model.patchNames());
-    }
-    else region = std::shared_ptr<geometry>(geometry::New(il.subDict("region"), model.dim));
 }
 
 } // namespace sph

@@ -9,15 +9,23 @@ namespace sph
 droplets::droplets(const word& name, const dictionary& d)
     : functionObject(name, d)
 {
-    d.checkKeys({"type", "writeControl", "writeInterval", "enabled", "phase", "connectionDistance",
-                 "minParticles", "intactLength"});
-    options_ = dropletOptions::read(d, true);
+    // every rank reads the same dictionary: one message
+    Pstream::everyRank([&]
+    {
+        d.checkKeys({"type", "writeControl", "writeInterval", "enabled", "phase", "connectionDistance",
+                     "minParticles", "intactLength"});
+        options_ = dropletOptions::read(d, true);
+    });
+}
+
+void droplets::check(const runState& s)
+{
+    // every rank checks the same names: one message, nothing written before it
+    Pstream::everyRank([&] { options_.resolve(s.model); });
 }
 
 void droplets::start(const runState& s)
 {
-    // every rank checks the same names: one message, nothing written before it
-    Pstream::everyRank([&] { options_.resolve(s.model); });
     const std::string startName = runTime::timeName(s.time, 10);
     dir_ = s.caseDir / "postProcessing" / name_ / startName;
     std::ofstream& f = openFile(s, "droplets.dat", startName);
@@ -31,8 +39,7 @@ void droplets::start(const runState& s)
           << "\n";
     f << "# volume [" << (s.model.dim == 2 ? "m2 per unit depth" : "m3") << "] of the droplets\n"
       << "# Time\ttimeIndex\tnDroplets\tnDismissed\tdismissedParticles\tvolume\tintactLength" << std::endl;
-    write(s);
-    lastStepWritten_ = s.timeIndex;
+    writeStartRow(s);
 }
 
 void droplets::write(const runState& s)

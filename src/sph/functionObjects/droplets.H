@@ -3,10 +3,10 @@
   component labelling, one table per labelled step, and the intact length.
 
 Description
-    Every labelled step (the start time, then as writeControl says; with sphFoam
-    -postProcess every written time) the fluid particles of the phase are
-    labelled into clusters: two are connected when at most connectionDistance x
-    dx apart. Clusters of fewer than minParticles particles are dismissed (and
+    Every labelled step (as writeControl says, the start time included when it
+    would label there; with sphFoam -postProcess every selected written time)
+    the fluid particles of the phase are labelled into clusters: two are
+    connected when at most connectionDistance x dx apart. Clusters of fewer than minParticles particles are dismissed (and
     counted); the others are droplets. The definitions (volume, centre,
     velocity, equivalent diameter, sphericity, md5 key) are in
     dropletLabelling.H; the table is the same bit for bit on any rank count.
@@ -14,8 +14,9 @@ Description
     Output, under postProcessing/<name>/<startTime>/:
 
     droplets_<timeIndex>.h5 (HDF5, one per labelled step, written atomically:
-    a hidden temporary, then renamed), n droplets in rows sorted by their
-    smallest particle id:
+    a hidden temporary, then renamed; HDF5 rather than CSV for the particle ids,
+    8 bytes each and exact, and the same bytes for the same table: no time
+    stamps), n droplets in rows sorted by their smallest particle id:
         time [1], timeIndex [1] (int64)
         key         (n) fixed-length strings of 32 bytes, the md5 in hex
         nParticles  (n) int64
@@ -39,7 +40,11 @@ Description
     droplet (most particles) that touches the patch (one of its particles
     within the connection distance of a particle of the patch: wall or buffer
     particles carry their patch) or the region (one of its particles inside);
-    0 when none touches or without intactLength.
+    0 when none touches or without intactLength (of two as large, the one with
+    the smaller smallest id).
+    Cost: about 1 us of CPU per particle of the phase and labelling (3D,
+    tests/bench/benchDroplets.C), a third of a 3D time step's: every 50 steps
+    it adds under 1 % to a run.
 
 Usage (system/controlDict)
     functions
@@ -84,6 +89,8 @@ class droplets : public functionObject
 {
 public:
     droplets(const word& name, const dictionary& d);
+    //- The phase and the intactLength patch or region against the case
+    void check(const runState& s) override;
     void start(const runState& s) override;
 
 protected:

@@ -3,9 +3,9 @@
 #include "droplets.H"
 #include "meshProjection.H"
 #include "openBoundaryFlux.H"
-#include "sliceStatistics.H"
 #include "probes.H"
 #include "volumeProbes.H"
+#include "sliceStatistics.H"
 #include "Pstream.H"
 #include "runTime.H"
 
@@ -92,16 +92,19 @@ std::ofstream functionObject::openStream(const runState& s, const std::string& f
     return f;
 }
 
-std::vector<word> functionObject::types() { return {"openBoundaryFlux", "droplets", "sliceStatistics", "probes", "volumeProbes", "meshProjection"}; }
+std::vector<word> functionObject::types()
+{
+    return {"openBoundaryFlux", "probes", "volumeProbes", "droplets", "sliceStatistics", "meshProjection"};
+}
 
 std::unique_ptr<functionObject> functionObject::New(const word& name, const dictionary& d)
 {
     const word type = d.getWord("type", types());
     if (type == "openBoundaryFlux") return std::make_unique<openBoundaryFlux>(name, d);
-    if (type == "droplets") return std::make_unique<droplets>(name, d);
-    if (type == "sliceStatistics") return std::make_unique<sliceStatistics>(name, d);
     if (type == "probes") return std::make_unique<probes>(name, d);
     if (type == "volumeProbes") return std::make_unique<volumeProbes>(name, d);
+    if (type == "droplets") return std::make_unique<droplets>(name, d);
+    if (type == "sliceStatistics") return std::make_unique<sliceStatistics>(name, d);
     if (type == "meshProjection") return std::make_unique<meshProjection>(name, d);
     fatalIOError("Unknown function object type " + type, d.location("type"), d.scopedKey("type"), types());
 }

@@ -5,8 +5,12 @@ Description
     A function object observes the run: after every time step (in-run) or on
     every written time (sphFoam -postProcess). Each one is selected by 'type'
     from a registry and writes its data under
-        <case>/postProcessing/<name>/<startTime>/<file>.dat
-    as OpenFOAM does: '#' header lines, then one tab-separated row per write.
+        <case>/postProcessing/<name>/<startTime>/<file>
+    as OpenFOAM does: '#' header lines, then one row per write (openBoundaryFlux:
+    massFlow.dat, tab-separated; probes and volumeProbes: a file per field in
+    OpenFOAM's probes layout, probeFields.H; droplets: an HDF5 table per
+    labelled step and droplets.dat, droplets.H; sliceStatistics: one long
+    table, sliceStatistics.H).
     A restart starts a new <startTime> directory, so nothing written before is
     overwritten; a file is appended and flushed after every row, so a killed run
     keeps every complete row.
@@ -23,7 +27,8 @@ Usage (system/controlDict)
     }
 
     | keyword       | description                                  | default  |
-    | type          | openBoundaryFlux, probes, volumeProbes       | -        |
+    | type          | openBoundaryFlux, probes, volumeProbes,      | -        |
+    |               | droplets, sliceStatistics                    |          |
     | writeControl  | timeStep, writeTime or runTime               | timeStep |
     | writeInterval | steps or seconds between rows                | 1        |
     | enabled       | switch the object off without removing it    | yes      |
@@ -35,7 +40,8 @@ Post-processing (sphFoam -postProcess)
 
     Runs the function objects on written times, in time order, and exits;
     in serial (one whole particles.hdf per time; no -parallel).
-        -func NAME     only the object NAME of the 'functions' dictionary
+        -func NAME     only the object NAME of the 'functions' dictionary (once:
+                       for several, -funcs)
         -funcs '(a b)' only these (-func and -funcs together: the union);
                        an unknown name is fatal and lists the valid ones
         -dict FILE     the 'functions' of FILE (absolute, or relative to the
@@ -62,9 +68,11 @@ Post-processing (sphFoam -postProcess)
 
     Parallel runs (the rule for every function object): write() and start()
     run on every rank with that rank's particles; totals are reduced through
-    Pstream (exact for counts, min and max; sums of doubles that only go into
-    a file may use Pstream::reduceSumLog); files are opened by the master only
-    (openFile gives the other ranks a stream that discards what is written).
+    Pstream (exact for counts, min and max; sums of doubles through exactSums,
+    exactSum.H, so that a file is the same bit for bit on any rank count, as
+    probes and volumeProbes do; openBoundaryFlux's masses, a monitor, use
+    Pstream::reduceSumLog); files are opened by the master only (openFile and
+    openStream give the other ranks a stream that discards what is written).
 \*---------------------------------------------------------------------------*/
 #pragma once
 

@@ -11,19 +11,27 @@ Description
         p               pressure of the mixture
         p.<phase>       pressure of one phase
     A particle's volume is m/rho (the written state, so that -postProcess
-    reproduces a run's rows).
+    reproduces a run's rows). In-run, on a written time, the pressure is that
+    of the written state; between written times it is the pressure of the
+    step's last evaluation (at its predicted state: the solver evaluates the
+    current state only to write it).
 
     Files, one per field, as OpenFOAM's probes write them (readers of
     OpenFOAM probe files read them):
         postProcessing/<name>/<startTime>/<field>
         # Probe 0 (0.1 0.05 0)              (volumeProbes: # Region 0 <name> ...)
         # Probe 1 (0.2 0.05 0)
-        #       Probe             0             1
-        #        Time
-                    0         0.998             1
-                1e-05  (0.1 0 -0.02)  (0 0 0)     (a vector: (x y z))
-    Columns right-aligned in 13 characters, values with 10 significant digits,
-    nan where a value is not defined (no particle to sample); flushed per row.
+        #           Probe                 0                 1
+        #            Time
+                        0             0.998                 1
+                    1e-05                 (0.1 0 -0.02)                 (0 0 0)
+    as OpenFOAM (v1912) writes them with writePrecision 10: columns
+    right-aligned in 17 characters (precision + 7; a vector's width is that of
+    its opening bracket), nan where a value is not defined (no particle to
+    sample); flushed per row. Unlike OpenFOAM's, whose first row is after the
+    first step, the start time has a row too (when the writeControl writes
+    there: functionObject.H), so that -postProcess over the written times
+    gives the in-run file.
 
     Sums over particles go through exactSums (exactSum.H): each rank adds its
     owned particles' terms and the totals are exact, so a row is the same bit
@@ -40,6 +48,9 @@ Description
 
 namespace sph
 {
+
+//- The particles sampled: fluid (not walls, not open-boundary buffers)
+constexpr auto sampledKind = std::int32_t(particleKind::fluid);
 
 struct probeField
 {
@@ -67,9 +78,44 @@ public:
     groupedSums emptyCopy() const;
     void add(const groupedSums& o);
     void reduce();
+    //- fn(i, sums) for every i in [0, n) over the threads, each adding into its
+    //  own zero copy; the copies added back and the ranks reduced (exact in any split)
+    template<class Fn> void addOver(std::size_t n, Fn&& fn)
+    {
+        #pragma omp parallel
+        {
+            groupedSums mine = emptyCopy();
+            #pragma omp for schedule(static)
+            for (std::size_t i = 0; i < n; ++i) fn(i, mine);
+            #pragma omp critical
+            add(mine);
+        }
+        reduce();
+    }
 private:
     groupedSums() = default;
     std::vector<exactSums> groups_;
+};
+
+//- The sums of groupedSums laid out per column (point, region) k and phase j:
+//  slot k nPhases + j (a vector group: 3 slots from 3 (k nPhases + j))
+class phaseTotals
+{
+public:
+    phaseTotals(const groupedSums& s, std::size_t nPhases) : s_(s), nP_(nPhases) {}
+    //- Group g at column k of a phase (-1: the mixture, the phases' sums added in
+    //  phase order: as rank-independent as they are); c: a vector group's component
+    scalar operator()(std::size_t g, std::size_t k, int phase, int c = -1) const
+    {
+        auto one = [&](std::size_t j) { const std::size_t slot = k*nP_ + j; return s_[g].value(c < 0 ? slot : 3*slot + c); };
+        if (phase >= 0) return one(std::size_t(phase));
+        scalar t = 0;
+        for (std::size_t j = 0; j < nP_; ++j) t += one(j);
+        return t;
+    }
+private:
+    const groupedSums& s_;
+    std::size_t nP_;
 };
 
 //- A function object that samples fields at columns (points, regions) and
@@ -95,8 +141,10 @@ private:
     std::vector<std::ofstream> files_;
 };
 
-//- OpenFOAM's column width of probe files (precision 6 + 7)
-constexpr int probeColumnWidth = 13;
+//- The digits of probe files (functionObject::openStream's precision) and
+//  OpenFOAM's column width for them: precision + 7
+constexpr int probePrecision = 10;
+constexpr int probeColumnWidth = probePrecision + 7;
 
 //- A point as OpenFOAM writes it: (x y z)
 std::string foamVector(const Vec3& v);

@@ -13,25 +13,45 @@ namespace sph
 namespace
 {
 
-constexpr auto fluidKind = std::int32_t(particleKind::fluid);
 
-//- The probe points binned in cells as wide as the support radius: a particle
-//  visits only the points of the 3^d cells around it
+//- A probe point, or its periodic image (at) across a periodic side of the domain
+struct pointImage { std::size_t k; Vec3 at; };
+
+//- The probe points, and their images within R of a periodic side (so that a
+//  point near it sees the particles across), binned in cells as wide as the
+//  support radius R: a particle visits only the points of the 3^d cells around it
 class pointGrid
 {
 public:
-    pointGrid(const std::vector<Vec3>& pts, scalar R, int dim)
+    pointGrid(const std::vector<Vec3>& pts, scalar R, int dim, const domainBox& box)
         : dim_(dim), invR_(1/R)
     {
-        lo_ = hi_ = pts.front();
-        for (const Vec3& p : pts)
-            for (int i = 0; i < 3; ++i) { lo_[i] = std::min(lo_[i], p[i]); hi_[i] = std::max(hi_[i], p[i]); }
+        std::vector<pointImage> all;
+        for (std::size_t k = 0; k < pts.size(); ++k)
+        {
+            std::vector<Vec3> images{pts[k]};
+            for (int i = 0; i < dim; ++i)
+            {
+                if (!box.periodic[i]) continue;
+                const scalar L = box.max[i] - box.min[i];
+                for (std::size_t j = 0, n = images.size(); j < n; ++j)
+                {
+                    Vec3 a = images[j];
+                    if (a[i] - box.min[i] < R) { a[i] += L; images.push_back(a); }
+                    else if (box.max[i] - a[i] < R) { a[i] -= L; images.push_back(a); }
+                }
+            }
+            for (const Vec3& a : images) all.push_back({k, a});
+        }
+        lo_ = hi_ = all.front().at;
+        for (const auto& p : all)
+            for (int i = 0; i < 3; ++i) { lo_[i] = std::min(lo_[i], p.at[i]); hi_[i] = std::max(hi_[i], p.at[i]); }
         lo_ -= Vec3(R, R, R);
         hi_ += Vec3(R, R, R);
-        for (std::size_t k = 0; k < pts.size(); ++k) cells_[key(cellOf(pts[k]))].push_back(k);
+        for (const auto& p : all) cells_[key(cellOf(p.at))].push_back(p);
     }
 
-    //- fn(k) for every point k of the cells around x (some beyond the support)
+    //- fn(point) for every point (or image) of the cells around x (some beyond the support)
     template<class Fn> void near(const Vec3& x, Fn&& fn) const
     {
         for (int i = 0; i < dim_; ++i) if (x[i] < lo_[i] || x[i] > hi_[i]) return;
@@ -42,7 +62,7 @@ public:
                 for (int e = -dz; e <= dz; ++e)
                 {
                     const auto it = cells_.find(key({c[0] + a, c[1] + b, c[2] + e}));
-                    if (it != cells_.end()) for (std::size_t k : it->second) fn(k);
+                    if (it != cells_.end()) for (const pointImage& p : it->second) fn(p);
                 }
     }
 
@@ -61,11 +81,12 @@ private:
     int dim_;
     scalar invR_;
     Vec3 lo_, hi_;
-    std::unordered_map<long long, std::vector<std::size_t>> cells_;
+    std::unordered_map<long long, std::vector<pointImage>> cells_;
 };
 
 //- Sum groups: kernel-weighted volume, volume x velocity (3 slots), volume x pressure;
-//  slot (point k, phase j) = k (1 + nPhases) + (j + 1), j = -1 the mixture
+//  slot (point k, phase j) = k nPhases + j (the mixture: the phases' sums added in
+//  phase order, as rank-independent as they are)
 enum group { gV = 0, gVu = 1, gVp = 2 };
 
 //- The sums at the points; maxV, maxVu, maxVp: this rank's largest |V|, |V u_i|, |V p|
@@ -73,40 +94,30 @@ template<class K, int D>
 groupedSums accumulate(const runState& s, const std::vector<Vec3>& pts, scalar maxV, scalar maxVu, scalar maxVp)
 {
     const boundKernel<K, D> kern(s.model.h);
-    const pointGrid grid(pts, kern.R, D);
+    const pointGrid grid(pts, kern.R, D, s.model.domain);
     const particleFields& P = s.P;
-    const std::size_t nP1 = s.model.phases.size() + 1;
+    const std::size_t nP = s.model.phases.size();
     // W <= W(0) for every kernel here: the terms' bounds
     const scalar W0 = kern.W0();
-    groupedSums sums(3*pts.size()*nP1, {W0*maxV, W0*maxVu, W0*maxVp});
-    #pragma omp parallel
+    groupedSums sums(3*pts.size()*nP, {W0*maxV, W0*maxVu, W0*maxVp});
+    sums.addOver(P.nOwned, [&](std::size_t i, groupedSums& mine)
     {
-        groupedSums mine = sums.emptyCopy();
-        #pragma omp for schedule(static)
-        for (std::size_t i = 0; i < P.nOwned; ++i)
+        if (P.kind[i] != sampledKind) return;
+        const Vec3 x(P.x[i], P.y[i], D == 3 ? P.z[i] : 0);
+        const scalar V = P.m[i]/P.rho[i];
+        grid.near(x, [&](const pointImage& q)
         {
-            if (P.kind[i] != fluidKind) continue;
-            const Vec3 x(P.x[i], P.y[i], D == 3 ? P.z[i] : 0);
-            const scalar V = P.m[i]/P.rho[i];
-            grid.near(x, [&](std::size_t k)
-            {
-                const scalar r = mag(x - pts[k]);
-                if (r >= kern.R) return;
-                const scalar wV = kern.W(r)*V;
-                for (const std::size_t slot : {k*nP1, k*nP1 + 1 + std::size_t(P.phase[i])})
-                {
-                    mine[gV].add(slot, wV);
-                    mine[gVu].add(3*slot, wV*P.ux[i]);
-                    mine[gVu].add(3*slot + 1, wV*P.uy[i]);
-                    mine[gVu].add(3*slot + 2, wV*P.uz[i]);
-                    mine[gVp].add(slot, wV*P.p[i]);
-                }
-            });
-        }
-        #pragma omp critical
-        sums.add(mine);
-    }
-    sums.reduce();
+            const scalar r = mag(x - q.at);
+            if (r >= kern.R) return;
+            const scalar wV = kern.W(r)*V;
+            const std::size_t slot = q.k*nP + std::size_t(P.phase[i]);
+            mine[gV].add(slot, wV);
+            mine[gVu].add(3*slot, wV*P.ux[i]);
+            mine[gVu].add(3*slot + 1, wV*P.uy[i]);
+            mine[gVu].add(3*slot + 2, wV*P.uz[i]);
+            mine[gVp].add(slot, wV*P.p[i]);
+        });
+    });
     return sums;
 }
 
@@ -146,13 +157,13 @@ std::vector<std::vector<Vec3>> probes::sample(const runState& s) const
     #pragma omp parallel for reduction(max: maxV, maxVu, maxVp)
     for (std::size_t i = 0; i < P.nOwned; ++i)
     {
-        if (P.kind[i] != fluidKind) continue;
+        if (P.kind[i] != sampledKind) continue;
         const scalar V = P.m[i]/P.rho[i];
         maxV = std::max(maxV, std::abs(V));
         maxVu = std::max({maxVu, std::abs(V*P.ux[i]), std::abs(V*P.uy[i]), std::abs(V*P.uz[i])});
         maxVp = std::max(maxVp, std::abs(V*P.p[i]));
     }
-    const std::size_t nP1 = s.model.phases.size() + 1, n = points_.size();
+    const std::size_t nP = s.model.phases.size(), n = points_.size();
     const groupedSums sums = withKernel(s.model.kernel, [&](auto k)
     {
         using K = decltype(k);
@@ -160,6 +171,7 @@ std::vector<std::vector<Vec3>> probes::sample(const runState& s) const
         if (s.model.dim == 2) return accumulate<K, 2>(s, points_, maxV, maxVu, maxVp);
         return accumulate<K, 3>(s, points_, maxV, maxVu, maxVp);
     });
+    const phaseTotals T(sums, nP);
 
     const scalar nan = std::numeric_limits<scalar>::quiet_NaN();
     std::vector<std::vector<Vec3>> out;
@@ -168,12 +180,11 @@ std::vector<std::vector<Vec3>> probes::sample(const runState& s) const
         std::vector<Vec3> v(n);
         for (std::size_t k = 0; k < n; ++k)
         {
-            const std::size_t mix = k*nP1, own = k*nP1 + 1 + f.phase;
-            const scalar Vall = sums[gV].value(mix), Vown = sums[gV].value(own);
+            const scalar Vall = T(gV, k, -1), Vown = T(gV, k, f.phase);
             if (f.what == probeField::kind::alpha) v[k].x = Vall > 0 ? Vown/Vall : nan;
-            else if (f.what == probeField::kind::p) v[k].x = Vown > 0 ? sums[gVp].value(own)/Vown : nan;
+            else if (f.what == probeField::kind::p) v[k].x = Vown > 0 ? T(gVp, k, f.phase)/Vown : nan;
             else
-                for (int c = 0; c < 3; ++c) v[k][c] = Vown > 0 ? sums[gVu].value(3*own + c)/Vown : nan;
+                for (int c = 0; c < 3; ++c) v[k][c] = Vown > 0 ? T(gVu, k, f.phase, c)/Vown : nan;
         }
         out.push_back(std::move(v));
     }

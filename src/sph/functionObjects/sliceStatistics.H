@@ -70,12 +70,15 @@ class sliceStatistics : public functionObject
 {
 public:
     sliceStatistics(const word& name, const dictionary& d);
+    //- The phase, and the axis when the slice area is the domain's
+    void check(const runState& s) override;
     void start(const runState& s) override;
 
 protected:
     void write(const runState& s) override;
 
 private:
+    void read(const dictionary& d);
     //- The slice of axial coordinate s, or -1 outside every slice
     int sliceOf(scalar s) const;
 
