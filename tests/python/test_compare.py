@@ -174,3 +174,24 @@ def test_compare_projection_dambreak(mesh, tmp_path):
     assert abs(t["front_sph"][0] - A) < DX / 10 and abs(t["height_sph"][0] - 2 * A) < DX / 10
     outline = (4 + 8) * DX * DX            # one cell row along the column's free sides
     assert t["L1"][0] * (5 * A * 2.5 * A) < outline / 4
+
+
+def test_broken_vof_mesh_is_one_error_line(mesh, tmp_path, capsys):
+    """A VOF mesh cut short: the projection's FOAM FATAL comes back as one 'error:' line naming
+    the mesh file, exit status 2, and neither alpha.waterSPH nor alphaDiff is written."""
+    from faults import assert_unchanged, snapshot
+    from sphcase import dambreak_case, run
+
+    sph = dambreak_case(tmp_path / "sph")
+    run("sphSetParticles", sph)
+    case, c, v = mesh
+    vof = shutil.copytree(case, tmp_path / "vof")
+    _write(vof, "0", "alpha.water", _box(c, A, 2 * A))
+    points = vof / "constant" / "polyMesh" / "points"
+    points.write_text(points.read_text()[:2000])
+    before = snapshot(vof)
+    assert compare_main(["-sph", str(sph), "-vof", str(vof), "-time", "0", "-out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error:") and "projection failed" in err and "points" in err, err
+    assert_unchanged(vof, before)
+    assert not (vof / "0" / "alpha.waterSPH").exists() and not (vof / "0" / "alphaDiff").exists()
