@@ -16,11 +16,21 @@ droplets
     Reader for the droplets function object's tables (``read_droplet_table``: one
     ``droplets_<timeIndex>.h5`` with CSR particle ids; ``read_droplet_series``:
     ``droplets.dat``). Command line: ``python -m sph4foam.droplets CASE``.
+compare
+    sphCompare: an SPH case against an interFoam case on the interFoam mesh (L1 of alpha,
+    distance of the alpha = 0.5 interfaces, front and column height; ``alphaDiff``
+    fields). Measures in ``compareGeometry``, figures in ``comparePlots``. Command
+    line: ``bin/sphCompare`` or ``python -m sph4foam.compare``.
+dropletsVOF
+    SPH droplets (``droplets`` tables) against OpenFOAM's ``regionSizeDistribution``:
+    same bins, volume-weighted, N and SMD; the initial column of the VOF case. Command
+    line: ``python -m sph4foam.dropletsVOF column|compare``.
 common
     The layer the analysis modules share: the command line (``common.cli``: parser,
     the main guard that turns a bad input into one ``error: <what> (<path>): <fix>``
-    line and exit status 2, ``InputError``), validation tables (``common.tables``)
-    and figures (``common.plotting``).
+    line and exit status 2, ``InputError``), validation tables (``common.tables``),
+    figures (``common.plotting``) and OpenFOAM cell fields (``common.foamfields``: read,
+    write atomically, time directories, the cells of a 2D mesh).
 
 Every module with a command line answers ``python -m sph4foam.<module> -h``.
 """
