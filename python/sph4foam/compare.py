@@ -60,28 +60,8 @@ __all__ = ["match_times", "parse_time_ranges", "projection_dict", "project", "co
 FUNC = "sphCompare"
 
 
-def parse_time_ranges(text: str) -> list[tuple[float, float]]:
-    """OpenFOAM's -time syntax: comma-separated times and ranges 'a:b', ':b', 'a:'."""
-    out = []
-    for item in text.split(","):
-        item = item.strip()
-        if not item:
-            continue
-        try:
-            if ":" in item:
-                a, b = item.split(":", 1)
-                out.append((float(a) if a.strip() else -np.inf, float(b) if b.strip() else np.inf))
-            else:
-                out.append((float(item), float(item)))
-        except ValueError:
-            raise cli.InputError(f"-time {text!r}: {item!r} is not a time or a range a:b", None,
-                                 "give e.g. -time '0.05,0.1:0.2'") from None
-    return out
-
-
-def _selected(t: float, ranges) -> bool:
-    return ranges is None or any(a - 1e-12 * max(1, abs(a)) <= t <= b + 1e-12 * max(1, abs(b))
-                                 for a, b in ranges)
+parse_time_ranges = cli.parse_time_ranges
+_selected = cli.time_selected
 
 
 def match_times(sph: dict[str, float], vof: dict[str, float], tolerance: float = 1e-8) -> list[tuple[str, str]]:

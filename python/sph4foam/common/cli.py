@@ -22,9 +22,13 @@ from __future__ import annotations
 
 import argparse
 import functools
+import math
 import sys
+from pathlib import Path
 
-__all__ = ["InputError", "ArgumentParser", "parser", "guard", "labelled", "EXIT_INPUT"]
+__all__ = ["InputError", "ArgumentParser", "parser", "guard", "labelled", "EXIT_INPUT",
+           "add_case_options", "add_time_options", "parse_time_ranges", "time_selected", "select_times",
+           "progress"]
 
 EXIT_INPUT = 2  # bad input or usage (argparse's own code); 1 stays "the check failed"
 
@@ -87,3 +91,71 @@ def guard(main):
             return EXIT_INPUT
 
     return wrapped
+
+
+# --- OpenFOAM's case and time options, shared by the utilities ------------------------------
+
+def add_case_options(ap: argparse.ArgumentParser) -> None:
+    """``-case DIR`` (default the current directory), as OpenFOAM's utilities take it."""
+    ap.add_argument("-case", "--case", type=Path, default=Path("."), help="the case directory (default .)")
+
+
+def add_time_options(ap: argparse.ArgumentParser) -> None:
+    """``-time RANGES`` or ``-latestTime`` (one of them), as OpenFOAM's utilities take them."""
+    g = ap.add_mutually_exclusive_group()
+    g.add_argument("-time", "--time", default=None,
+                   help="times and ranges, OpenFOAM style: '0.05,0.1:0.2', ':0.1', '0.2:'")
+    g.add_argument("-latestTime", "--latestTime", action="store_true", help="the latest time only")
+
+
+def parse_time_ranges(text: str) -> list[tuple[float, float]]:
+    """OpenFOAM's -time syntax: comma-separated times and inclusive ranges 'a:b', ':b', 'a:'."""
+    out = []
+    for item in text.split(","):
+        item = item.strip()
+        if not item:
+            continue
+        try:
+            if ":" in item:
+                a, b = item.split(":", 1)
+                out.append((float(a) if a.strip() else -math.inf, float(b) if b.strip() else math.inf))
+            else:
+                out.append((float(item), float(item)))
+        except ValueError:
+            raise InputError(f"-time {text!r}: {item!r} is not a time or a range a:b", None,
+                             "give e.g. -time '0.05,0.1:0.2'") from None
+    if not out:
+        raise InputError(f"-time {text!r} names no time", None, "give e.g. -time '0.05,0.1:0.2'")
+    return out
+
+
+def time_selected(t: float, ranges) -> bool:
+    """Whether t is in one of the ranges (None: every time), to a relative 1e-12 as written names round."""
+    return ranges is None or any(a - 1e-12 * max(1, abs(a)) <= t <= b + 1e-12 * max(1, abs(b))
+                                 for a, b in ranges)
+
+
+def select_times(times, args, what: str = "times", where=None):
+    """The items of ``times`` (``(t, ...)`` tuples in time order) that ``-time``/``-latestTime`` select.
+
+    None selected is an InputError naming ``where`` (the case) and the times there are."""
+    times = list(times)
+    if getattr(args, "latestTime", False):
+        chosen = times[-1:]
+    else:
+        ranges = parse_time_ranges(args.time) if getattr(args, "time", None) else None
+        chosen = [x for x in times if time_selected(x[0], ranges)]
+    if not chosen:
+        have = ", ".join(f"{x[0]:g}" for x in times[:8]) + (" ..." if len(times) > 8 else "")
+        raise InputError(f"no {what} selected", where,
+                         f"the case has {have or 'none'}; check -time" if times else "run the case first")
+    return chosen
+
+
+def progress(iterable, description: str, total: int | None = None):
+    """Iterate with a progress bar on stderr (rich) when stderr is a terminal, plainly otherwise."""
+    if not sys.stderr.isatty():
+        yield from iterable
+        return
+    from rich.progress import track
+    yield from track(iterable, description=description, total=total, transient=True)
