@@ -79,19 +79,28 @@ def read_droplet_table(path) -> DropletTable:
     path = Path(path)
     if not path.is_file():
         raise InputError("no droplet table", path, "run sphFoam with a droplets function object")
-    with h5py.File(path, "r") as f:
-        one = lambda k: f[k][()][0]   # noqa: E731
-        return DropletTable(
-            time=float(one("time")), time_index=int(one("timeIndex")),
-            key=np.array([k.decode() for k in f["key"][()]], dtype=str),
-            n_particles=f["nParticles"][()], volume=f["volume"][()], diameter=f["diameter"][()],
-            centre=f["centre"][()].reshape(-1, 3), velocity=f["velocity"][()].reshape(-1, 3),
-            sphericity=f["sphericity"][()], touches=f["touches"][()].astype(bool),
-            offsets=f["offsets"][()], ids=f["ids"][()],
-            n_dismissed=int(one("nDismissed")), dismissed_particles=int(one("dismissedParticles")),
-            intact_length=float(one("intactLength")), phase=one("phase").decode(),
-            connection_distance=float(one("connectionDistance")), min_particles=int(one("minParticles")),
-            dimension=int(one("dimension")), dx=float(one("dx")))
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:   # truncated, corrupt or not HDF5 at all
+        raise InputError(f"not a readable HDF5 file ({e})", path,
+                         "truncated or corrupt (a run stopped while writing it?): rerun that step or remove it") from None
+    try:
+        with f:
+            one = lambda k: f[k][()][0]   # noqa: E731
+            return DropletTable(
+                time=float(one("time")), time_index=int(one("timeIndex")),
+                key=np.array([k.decode() for k in f["key"][()]], dtype=str),
+                n_particles=f["nParticles"][()], volume=f["volume"][()], diameter=f["diameter"][()],
+                centre=f["centre"][()].reshape(-1, 3), velocity=f["velocity"][()].reshape(-1, 3),
+                sphericity=f["sphericity"][()], touches=f["touches"][()].astype(bool),
+                offsets=f["offsets"][()], ids=f["ids"][()],
+                n_dismissed=int(one("nDismissed")), dismissed_particles=int(one("dismissedParticles")),
+                intact_length=float(one("intactLength")), phase=one("phase").decode(),
+                connection_distance=float(one("connectionDistance")), min_particles=int(one("minParticles")),
+                dimension=int(one("dimension")), dx=float(one("dx")))
+    except (OSError, KeyError) as e:   # a dataset missing or damaged inside
+        raise InputError(f"not a droplet table ({type(e).__name__}: {e})", path,
+                         "give a droplets_<timeIndex>.h5 written by the droplets function object") from None
 
 
 def droplet_tables(directory) -> list[Path]:
