@@ -43,7 +43,8 @@ class ProbeFile:
         return self.values.ndim == 3
 
 
-_LABEL = re.compile(r"#\s*(?:Probe|Region)\s+(\d+)\s+(.*\S)")
+# '# Probe 0 (x y z)' or '# Region 0 name type ...', not the column line '# Probe 0 1 2'
+_LABEL = re.compile(r"#\s*(?:Probe\s+(\d+)\s+(\(.*\))|Region\s+(\d+)\s+(.*\S))\s*$")
 
 
 def read_probe_file(path) -> ProbeFile:
@@ -60,7 +61,7 @@ def read_probe_file(path) -> ProbeFile:
         if s.startswith("#"):
             m = _LABEL.match(s)
             if m:
-                labels[int(m.group(1))] = m.group(2)
+                labels[int(m.group(1) or m.group(3))] = m.group(2) or m.group(4)
             continue
         is_vec = "(" in s
         tokens = s.replace("(", " ").replace(")", " ").split()
