@@ -30,7 +30,7 @@ VALIDATION = ROOT / "tutorials" / "resources" / "validation"
 MODULES = ["capillaryWave", "channel", "coflow", "compare", "damBreak", "droplet", "droplets", "dropletsVOF",
            "front", "massflow", "oscillation", "outletReflection", "particles", "poiseuille", "rayleighPlateau",
            "rayleighTaylor", "runlog",
-           "robustness", "sameState", "stability"]
+           "robustness", "sameState", "spectrum", "sprayStatistics", "stability"]
 
 TIMES = (0.0, 0.1, 0.2)
 DAMBREAK = TUTORIALS / "damBreak" / "freeSurface"   # a real case, only read
@@ -113,6 +113,18 @@ def inputs(tmp_path_factory):
     (d["vof"] / "postProcessing" / "drops" / "0.7").mkdir(parents=True)
     for f in ("diameter_count.xy", "diameter_volume_sum.xy"):
         (d["vof"] / "postProcessing" / "drops" / "0.7" / f).write_text("0.05\t1\n0.15\t0\n")
+    # sphSprayStatistics, sphSpectrum: a truncated droplet table, probe files with one column or a cut row
+    tables = root / "droptrunc" / "postProcessing" / "droplets" / "0"
+    tables.mkdir(parents=True)
+    with h5py.File(tables / "droplets_0.h5", "w") as h:
+        h["diameter"] = np.zeros(1000)
+    data = (tables / "droplets_0.h5").read_bytes()
+    (tables / "droplets_0.h5").write_bytes(data[:len(data) // 2])
+    probe_header = "# Probe 0 (0 0 0)\n#           Probe                 0\n#            Time\n"
+    for name, rows in (("onecol", "0\n1e-05\n"), ("probecut", "0 1\n1e-05 2\n2e-05\n")):
+        (root / name / "postProcessing" / "probes" / "0").mkdir(parents=True)
+        (root / name / "postProcessing" / "probes" / "0" / "p").write_text(probe_header + rows)
+    d["droptrunc"], d["onecol"], d["probecut"] = root / "droptrunc", root / "onecol", root / "probecut"
     d["file"] = root / "afile"
     d["file"].write_text("not a directory\n")
     return d
@@ -224,6 +236,19 @@ FAULTS = {
                       ["--periodic", "xw"]),
     "dvof-box": ("dropletsVOF", "compare --sph {good} --vof {vof} --periodic z", ["--periodic needs --box"]),
     "dvof-column": ("dropletsVOF", "column {empty}", ["{empty}", "0/alpha.liquid"]),
+    # sprayStatistics, spectrum (issue 13): no tables, a truncated table, probe files with one column or a cut row
+    "spray-no-tables": ("sprayStatistics", "-case {empty}", ["{empty}/postProcessing/droplets", "droplets"]),
+    "spray-no-h5": ("sprayStatistics", "-case {flowok} -droplets massFlow",
+                    ["{flowok}/postProcessing/massFlow", "no droplet tables"]),
+    "spray-trunc": ("sprayStatistics", "-case {droptrunc}",
+                    ["{droptrunc}/postProcessing/droplets/0/droplets_0.h5", "truncated"]),
+    "spray-axis": ("sprayStatistics", "-case {droptrunc} -axis 0 0 0", ["-axis 0 0 0", "direction"]),
+    "spray-missing": ("sprayStatistics", "-case {missing}", ["{missing}", "no such case"]),
+    "spectrum-no-probes": ("spectrum", "-case {empty}", ["{empty}/postProcessing/probes", "function object"]),
+    "spectrum-one-column": ("spectrum", "-case {onecol}", ["{onecol}/postProcessing/probes/0/p", "one column"]),
+    "spectrum-cut-row": ("spectrum", "-case {probecut}", ["{probecut}/postProcessing/probes/0/p", "line 6"]),
+    "spectrum-field": ("spectrum", "-case {probecut} -field U", ["{probecut}/postProcessing/probes", "'p'"]),
+    "spectrum-pad": ("spectrum", "-case {probecut} -pad 0", ["-pad 0"]),
     # outletReflection, stability: argument values (nothing is built or run)
     "outlet-d1": ("outletReflection", "run --dir {root}/outlet --d1 20.5", ["--d1", "whole number"]),
     "outlet-window": ("outletReflection", "run --dir {root}/outlet --d2 5", ["d2 5.0", "d2 >= 5 w"]),
