@@ -229,7 +229,13 @@ def _intact_length(a, out: Path) -> list[str]:
         starts = starts[-1:]
     t, L = np.zeros(0), np.zeros(0)
     for s in starts:   # a restart's rows replace the earlier run's from its start on
-        d = read_droplet_series(s / "droplets.dat")
+        if not any(ln.strip() and not ln.startswith("#") for ln in (s / "droplets.dat").read_text().splitlines()):
+            raise InputError("no rows (no labelled step yet)", s / "droplets.dat", "run the case longer")
+        try:
+            d = read_droplet_series(s / "droplets.dat")
+        except ValueError as e:   # a row cut short
+            raise InputError(f"unreadable rows ({e})", s / "droplets.dat", "a run stopped while writing it? "
+                             "remove the last line") from None
         if "intactLength" not in d:
             raise InputError("no intactLength column", s / "droplets.dat", "is this a droplets.dat?")
         keep = t < d["Time"][0] - 1e-12 if len(d["Time"]) else np.ones(len(t), bool)

@@ -125,6 +125,13 @@ def inputs(tmp_path_factory):
         (root / name / "postProcessing" / "probes" / "0").mkdir(parents=True)
         (root / name / "postProcessing" / "probes" / "0" / "p").write_text(probe_header + rows)
     d["droptrunc"], d["onecol"], d["probecut"] = root / "droptrunc", root / "onecol", root / "probecut"
+    d["intactcut"] = root / "intactcut"                            # good probes, droplets.dat cut in a row
+    (d["intactcut"] / "postProcessing" / "probes" / "0").mkdir(parents=True)
+    (d["intactcut"] / "postProcessing" / "probes" / "0" / "p").write_text(
+        probe_header + "".join(f"{k * 1e-5:g} {k % 3}\n" for k in range(10)))
+    (d["intactcut"] / "postProcessing" / "droplets" / "0").mkdir(parents=True)
+    (d["intactcut"] / "postProcessing" / "droplets" / "0" / "droplets.dat").write_text(
+        "# Time\ttimeIndex\tnDroplets\tnDismissed\tdismissedParticles\tvolume\tintactLength\n0 0 1 0 0 1 0.1\n1e-05 1 1\n")
     d["file"] = root / "afile"
     d["file"].write_text("not a directory\n")
     return d
@@ -248,6 +255,8 @@ FAULTS = {
     "spectrum-one-column": ("spectrum", "-case {onecol}", ["{onecol}/postProcessing/probes/0/p", "one column"]),
     "spectrum-cut-row": ("spectrum", "-case {probecut}", ["{probecut}/postProcessing/probes/0/p", "line 6"]),
     "spectrum-field": ("spectrum", "-case {probecut} -field U", ["{probecut}/postProcessing/probes", "'p'"]),
+    "spectrum-intact-cut": ("spectrum", "-case {intactcut}",
+                            ["{intactcut}/postProcessing/droplets/0/droplets.dat", "row 2"]),
     "spectrum-pad": ("spectrum", "-case {probecut} -pad 0", ["-pad 0"]),
     # outletReflection, stability: argument values (nothing is built or run)
     "outlet-d1": ("outletReflection", "run --dir {root}/outlet --d1 20.5", ["--d1", "whole number"]),
