@@ -21,6 +21,9 @@ __all__ = ["sauter_mean_diameter", "volume_distribution", "RosinRammler", "rosin
            "rosin_rammler_fit", "weighted_cdf"]
 
 
+MIN_DROPLETS = 5  # fewer droplets give no distribution worth a fit
+
+
 def sauter_mean_diameter(d) -> float:
     """SMD = sum d^3 / sum d^2 (nan without droplets)."""
     d = np.asarray(d, float)
@@ -69,14 +72,15 @@ def _shape_equation(q: float, lnd, w) -> float:
 
 def rosin_rammler_fit(d, w=None) -> RosinRammler:
     """The weighted maximum-likelihood Rosin-Rammler law of sizes d (weights w, e.g. the
-    droplets' volumes; None: equal); nan parameters with fewer than 2 distinct sizes."""
+    droplets' volumes; None: equal); nan parameters with fewer than MIN_DROPLETS droplets
+    or 2 distinct sizes."""
     from scipy.optimize import brentq
 
     d = np.asarray(d, float)
     w = np.ones(len(d)) if w is None else np.asarray(w, float)
     keep = (d > 0) & (w > 0)
     d, w = d[keep], w[keep]
-    if len(np.unique(d)) < 2:
+    if len(d) < MIN_DROPLETS or len(np.unique(d)) < 2:
         return RosinRammler(math.nan, math.nan, math.nan, math.nan, len(d))
     g = math.exp(np.average(np.log(d), weights=w))   # sizes scaled by their geometric mean
     lnd = np.log(d / g)

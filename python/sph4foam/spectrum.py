@@ -18,8 +18,10 @@ Definitions (docs/analysis.md, sphSpectrum):
 - amplitude spectrum A(f) = 2 |sum_n w_n y_n exp(-2 pi i f n dt)| / sum_n w_n with the
   Blackman window w, on nfft = pad N points (zero padding): a sine of amplitude a reads a
   at its frequency;
-- peaks: the largest local maxima of A; the frequency resolution is 1/T. The padded bin
-  spacing 1/(pad T) only interpolates the same spectrum: it is not the resolution;
+- peaks: the largest local maxima of A at f >= 3/T (below, within the Blackman main lobe's
+  half width of 0 Hz, a peak is not told from the record's mean and trend); the frequency
+  resolution is 1/T. The padded bin spacing 1/(pad T) only interpolates the same spectrum:
+  it is not the resolution;
 - CSD of two probes x, y: scipy.signal.csd (one Blackman segment of the whole record, the
   same padding), P_xy = conj(X) Y; at the peak f_p of |P_xy| the phase is -2 pi f_p tau
   for y(t) = x(t - tau): tau = -phase / (2 pi f_p), y lagging x (modulo 1/f_p);
@@ -70,11 +72,15 @@ def amplitude_spectrum(y, dt: float, pad: int = 4):
     return np.fft.rfftfreq(nfft, dt), 2 * np.abs(np.fft.rfft(w * y, nfft)) / w.sum()
 
 
-def spectral_peaks(f, A, n: int = 3):
-    """Indices of the n largest local maxima of A (f > 0), largest first."""
+MAIN_LOBE = 3.0  # half width of the Blackman window's main lobe, in 1/T
+
+
+def spectral_peaks(f, A, n: int = 3, f_min: float = 0.0):
+    """Indices of the n largest local maxima of A at f >= f_min, largest first."""
     from scipy.signal import find_peaks
 
     idx, _ = find_peaks(np.concatenate([[0.0], A[1:]]))   # DC is no peak (the mean is removed)
+    idx = idx[f[idx] >= f_min]
     return idx[np.argsort(A[idx])[::-1][:n]]
 
 
@@ -86,9 +92,11 @@ def cross_spectrum(x, y, dt: float, pad: int = 4):
     return csd(x, y, fs=1.0 / dt, window="blackman", nperseg=n, nfft=pad * n, detrend="constant")
 
 
-def time_shift(f, pxy):
-    """(f_p, phase, tau) at the peak of |P_xy|: y(t) = x(t - tau), tau in (-1/(2 f_p), 1/(2 f_p)]."""
-    k = int(np.argmax(np.abs(pxy[1:]))) + 1
+def time_shift(f, pxy, f_min: float = 0.0):
+    """(f_p, phase, tau) at the largest local maximum of |P_xy| over f >= f_min (> 0):
+    y(t) = x(t - tau), tau in (-1/(2 f_p), 1/(2 f_p)]."""
+    peak = spectral_peaks(f, np.abs(pxy), 1, max(f_min, f[1]))
+    k = int(peak[0]) if len(peak) else int(np.argmax(np.abs(pxy[1:]))) + 1   # no local maximum: the largest
     phase = float(np.angle(pxy[k]))
     return float(f[k]), phase, -phase / (2 * math.pi * f[k])
 
@@ -160,12 +168,12 @@ def _spectra(a, rec: ProbeFile, out: Path) -> list[str]:
     note = (f"{len(rec.time)} rows at a variable step, resampled linearly on dt = {dt:.6g} s"
             if resampled else f"{len(t)} rows at dt = {dt:.6g} s")
     lines = [f"{rec.path}: {note}, T = {T:.6g} s, resolution 1/T = {1 / T:.6g} Hz "
-             f"(padded bin {1 / (a.pad * T):.3g} Hz)"]
+             f"(padded bin {1 / (a.pad * T):.3g} Hz; peaks from 3/T = {MAIN_LOBE / T:.4g} Hz)"]
     spectra, peak_rows = {}, []
     for k, y in signals.items():
         f, A = amplitude_spectrum(y, dt, a.pad)
         spectra[k] = A
-        for rank, i in enumerate(spectral_peaks(f, A, a.peaks)):
+        for rank, i in enumerate(spectral_peaks(f, A, a.peaks, MAIN_LOBE / T)):
             peak_rows.append((k, rank, f[i], A[i], 1 / T))
             if rank == 0:
                 lines.append(f"probe {k} {rec.labels[k]}: peak {f[i]:.6g} Hz +- {1 / T:.3g} Hz, amplitude {A[i]:.4g}")
@@ -178,7 +186,7 @@ def _spectra(a, rec: ProbeFile, out: Path) -> list[str]:
     if len(pair) == 2 and pair[0] != pair[1]:
         x, y = (uniform_samples(rec.time, _signal(rec, k, a.component))[1] for k in pair)
         fc, pxy = cross_spectrum(x, y, dt, a.pad)
-        fp, phase, tau = time_shift(fc, pxy)
+        fp, phase, tau = time_shift(fc, pxy, MAIN_LOBE / T)
         _write_csv(out / "csd.csv", ["f", "abs", "phase"], [fc, np.abs(pxy), np.angle(pxy)],
                    comments + [f"probes {pair[0]} {pair[1]}: P_xy = conj(X) Y; peak {fp:.6g} Hz, phase {phase:.6g} rad, "
                                f"tau {tau:.6g} s"])

@@ -52,7 +52,8 @@ def test_equal_weights_is_scipy_weibull_fit():
     q, _, X = scipy.stats.weibull_min.fit(d, floc=0)
     f = rosin_rammler_fit(d)
     assert f.q == pytest.approx(q, rel=1e-4) and f.X == pytest.approx(X, rel=1e-4)
-    assert math.isnan(rosin_rammler_fit([1e-4, 1e-4]).X)                # one size: no fit
+    assert math.isnan(rosin_rammler_fit([1e-4] * 6).X)                  # one size: no fit
+    assert math.isnan(rosin_rammler_fit([1e-4, 2e-4, 3e-4, 4e-4]).X)     # too few droplets
 
 
 def test_smd_and_volume_distribution():
@@ -114,6 +115,10 @@ def test_against_slice_statistics(tmp_path):
     assert ours[:, 3].tolist() == ref[:, 4].tolist()
     have = ref[:, 4] > 0
     assert ours[have, 4] == pytest.approx(ref[have, 6], rel=1e-9) and np.isnan(ours[~have, 4]).all()
+    dsd = np.loadtxt(out / "dsd.csv", delimiter=",", comments="#", skiprows=3, ndmin=2)
+    for k in range(6):                                                    # monotone, ending at 1
+        Q3 = dsd[dsd[:, 0] == k, 4]
+        assert np.all(np.diff(Q3) >= 0) and Q3[-1] == pytest.approx(1.0 if ref[k, 4] else 0.0)
     radial = np.loadtxt(out / "radial.csv", delimiter=",", comments="#", skiprows=3, ndmin=2)
     filled = radial[:, 3] > 0
     assert radial[:, 3].sum() == 7 and np.all(radial[filled, 4:] == 0)    # at rest
