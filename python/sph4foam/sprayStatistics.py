@@ -202,7 +202,7 @@ def statistics(a, dr: Droplets, out: Path, info: list[str]) -> list[str]:
     """Every table and figure; the summary lines."""
     edges = _edges(a, dr.s)
     d_edges = np.linspace(0.0, float(dr.d.max()) if len(dr.d) else 1.0, a.bins + 1)
-    r_max = a.rMax or (float(np.nextafter(dr.r.max(), np.inf)) if len(dr.r) and dr.r.max() > 0 else 1.0)
+    r_max = a.rMax or float((dr.r + dr.d / 2).max())   # the spray's extent: a droplet on the axis still has one
     r_edges = np.linspace(0.0, r_max, a.nr + 1)
     ks = _bin(dr.s, edges)
     slices, dsd, radial, fits, lines = [], [], [], [], []
@@ -254,7 +254,8 @@ def main(argv=None) -> int:
                     help="the slices' range along the axis (default that of the droplets)")
     ap.add_argument("-bins", type=int, default=20, help="drop-size bins (default 20)")
     ap.add_argument("-nr", type=int, default=10, help="radial bins (default 10)")
-    ap.add_argument("-rMax", type=float, default=None, help="outer radius of the profiles (default the largest r)")
+    ap.add_argument("-rMax", type=float, default=None,
+                    help="outer radius of the profiles (default the largest r + d/2 of the droplets)")
     ap.add_argument("-nz", type=int, default=20, help="axial bins of the maps (default 20)")
     ap.add_argument("-out", type=Path, default=None,
                     help="output directory (default <case>/postProcessing/sphSprayStatistics)")
