@@ -43,6 +43,7 @@ import numpy as np
 from .common import cli
 from .common.cli import InputError
 from .common.plotting import pyplot
+from .common.tables import write_table
 from .droplets import read_droplet_series
 from .probes import ProbeFile, probe_fields, read_probe_file, read_probe_series, start_directories
 
@@ -154,9 +155,7 @@ def _indices(text: str, what: str) -> list[int]:
 
 
 def _write_csv(path: Path, header: list[str], cols, comments=()) -> None:
-    lines = [f"# {c}" for c in comments] + [",".join(header)]
-    lines += [",".join(f"{v:.10g}" for v in row) for row in np.column_stack(cols)]
-    path.write_text("\n".join(lines) + "\n")
+    write_table(path, header, np.column_stack(cols), comments)
 
 
 def _spectra(a, rec: ProbeFile, out: Path) -> list[str]:

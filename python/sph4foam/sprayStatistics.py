@@ -41,6 +41,7 @@ import numpy as np
 
 from .common import cli
 from .common.cli import InputError
+from .common.tables import write_table
 from .droplets import DropletTable, droplet_tables, read_droplet_table
 from .probes import start_directories
 from .dropSize import rosin_rammler_fit, sauter_mean_diameter, volume_distribution
@@ -192,12 +193,6 @@ def _edges(a, s) -> np.ndarray:
     return e
 
 
-def _csv(path: Path, header, rows, comments=()) -> None:
-    text = [f"# {c}" for c in comments] + [",".join(header)]
-    text += [",".join(f"{v:.10g}" for v in row) for row in rows]
-    path.write_text("\n".join(text) + "\n")
-
-
 def statistics(a, dr: Droplets, out: Path, info: list[str]) -> list[str]:
     """Every table and figure; the summary lines."""
     edges = _edges(a, dr.s)
@@ -219,16 +214,16 @@ def statistics(a, dr: Droplets, out: Path, info: list[str]) -> list[str]:
         radial += [(k, r_edges[j], r_edges[j + 1], count[j], Ua[j], Ur[j]) for j in range(a.nr)]
         lines.append(f"slice {k} [{edges[k]:.4g}, {edges[k + 1]:.4g}): {sel.sum()} droplets, SMD {smd:.4g} m, "
                      f"Rosin-Rammler X {fit.X:.4g} m q {fit.q:.3g} (KS {fit.ks:.3g}, R2 {fit.r2:.4f})")
-    _csv(out / "slices.csv", ["slice", "sMin", "sMax", "count", "SMD", "X", "q", "KS", "R2"], slices, info)
-    _csv(out / "dsd.csv", ["slice", "dLo", "dHi", "q3", "Q3"], dsd, info)
-    _csv(out / "radial.csv", ["slice", "rLo", "rHi", "count", "Ua", "Ur"], radial, info)
+    write_table(out / "slices.csv", ["slice", "sMin", "sMax", "count", "SMD", "X", "q", "KS", "R2"], slices, info)
+    write_table(out / "dsd.csv", ["slice", "dLo", "dHi", "q3", "Q3"], dsd, info)
+    write_table(out / "radial.csv", ["slice", "rLo", "rHi", "count", "Ua", "Ur"], radial, info)
     z_edges = np.linspace(edges[0], edges[-1], a.nz + 1)
     maps = rz_map(dr, z_edges, r_edges)
-    _csv(out / "map.csv", ["zLo", "zHi", "rLo", "rHi", "count", "concentration", "SMD", "sphericity"],
+    write_table(out / "map.csv", ["zLo", "zHi", "rLo", "rHi", "count", "concentration", "SMD", "sphericity"],
          [(z_edges[i], z_edges[i + 1], r_edges[j], r_edges[j + 1], *(m[i, j] for m in maps))
           for i in range(a.nz) for j in range(a.nr)], info)
     axial = axial_profile(dr, z_edges, r_max)
-    _csv(out / "axial.csv", ["zLo", "zHi", "count", "concentration", "SMD", "sphericity"],
+    write_table(out / "axial.csv", ["zLo", "zHi", "count", "concentration", "SMD", "sphericity"],
          [(z_edges[i], z_edges[i + 1], *(m[i] for m in axial)) for i in range(a.nz)], info)
     plot_dsd(out / "dsd.png", edges, d_edges, dsd, fits)
     plot_radial(out / "radial.png", edges, r_edges, radial)

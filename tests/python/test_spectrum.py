@@ -19,6 +19,7 @@ import pytest
 
 from dropletcase import circle, droplet_case
 from faults import expect_ok, run_python
+from sph4foam.common.tables import read_table
 from sph4foam.probes import read_probe_file, read_probe_series
 from sph4foam.spectrum import (amplitude_spectrum, cross_spectrum, intact_length_pdf, spectral_peaks, time_shift,
                                uniform_samples)
@@ -119,9 +120,9 @@ def test_command_line(tmp_path):
         + "".join(f"{k * 1e-3}\t{k}\t1\t0\t0\t1e-6\t{x:.10g}\n" for k, x in enumerate(L)))
     res = expect_ok(run_python("spectrum", "-case", str(tmp_path), "-pad", "8"))
     out = pp / "sphSpectrum"
-    peaks = np.loadtxt(out / "peaks.csv", delimiter=",", comments="#", skiprows=4)
-    first = peaks[peaks[:, 1] == 0]
-    assert first[:, 2] == pytest.approx([F1, F1], abs=1.0) and np.all(first[:, 4] == pytest.approx(1.0))
+    peaks = read_table(out / "peaks.csv", required=("probe", "rank", "f", "resolution"))
+    first = peaks["rank"] == 0
+    assert peaks["f"][first] == pytest.approx([F1, F1], abs=1.0) and np.all(peaks["resolution"] == pytest.approx(1.0))
     assert "resolution 1/T = 1 Hz" in res.out, res.tail()
     csd = (out / "csd.csv").read_text()
     tau = float(csd.split("tau ")[1].split(" s")[0])

@@ -20,6 +20,7 @@ import scipy.stats
 
 from dropletcase import SLICES, circle, droplet_case, drops
 from faults import expect_ok, run_python
+from sph4foam.common.tables import read_table
 from sph4foam.dropSize import rosin_rammler_cdf, rosin_rammler_fit, sauter_mean_diameter, volume_distribution
 from sph4foam.sprayStatistics import Droplets, axial_frame, crown_volume, radial_profile, rz_map
 from sphcase import run
@@ -94,6 +95,12 @@ def test_map_per_crown_volume_and_frame():
     assert count.tolist() == [2, 1] and Ua[0] == pytest.approx((0 * 1 + 1 * 8) / 9)   # volume-weighted
 
 
+def _table(path):
+    """A CSV of the utility as an array, its columns in order (read back by read_table)."""
+    t = read_table(path)
+    return np.column_stack([v for k, v in t.items() if k != "comments"])
+
+
 # circles of several sizes along x, at two heights (r from the axis line y = 0.075)
 BLOBS = (circle("a", 0.03, 0.05, 0.012) + circle("b", 0.08, 0.1, 0.02) + circle("c", 0.13, 0.04, 0.015)
          + circle("d", 0.21, 0.09, 0.025) + circle("e", 0.26, 0.06, 0.01) + circle("f", 0.17, 0.125, 0.008)
@@ -109,20 +116,20 @@ def test_against_slice_statistics(tmp_path):
     assert "7 droplets" in res.out, res.tail()
     out = case / "postProcessing" / "sphSprayStatistics"
     assert "slice 0 [0, 0.05): 2 droplets" in res.out, res.tail()
-    ours = np.loadtxt(out / "slices.csv", delimiter=",", comments="#", skiprows=3, ndmin=2)
+    ours = _table(out / "slices.csv")
     ref = np.loadtxt(case / "postProcessing" / "slices" / "0" / "sliceStatistics.dat", ndmin=2)
     assert ours[:, 1:3] == pytest.approx(ref[:, 2:4], abs=1e-12)
     assert ours[:, 3].tolist() == ref[:, 4].tolist()
     have = ref[:, 4] > 0
     assert ours[have, 4] == pytest.approx(ref[have, 6], rel=1e-9) and np.isnan(ours[~have, 4]).all()
-    dsd = np.loadtxt(out / "dsd.csv", delimiter=",", comments="#", skiprows=3, ndmin=2)
+    dsd = _table(out / "dsd.csv")
     for k in range(6):                                                    # monotone, ending at 1
         Q3 = dsd[dsd[:, 0] == k, 4]
         assert np.all(np.diff(Q3) >= 0) and Q3[-1] == pytest.approx(1.0 if ref[k, 4] else 0.0)
-    radial = np.loadtxt(out / "radial.csv", delimiter=",", comments="#", skiprows=3, ndmin=2)
+    radial = _table(out / "radial.csv")
     filled = radial[:, 3] > 0
     assert radial[:, 3].sum() == 7 and np.all(radial[filled, 4:] == 0)    # at rest
-    cells = np.loadtxt(out / "map.csv", delimiter=",", comments="#", skiprows=3, ndmin=2)
+    cells = _table(out / "map.csv")
     assert cells[:, 4].sum() == 7 and np.all((cells[cells[:, 4] > 0, 7] > 0.8) & (cells[cells[:, 4] > 0, 7] <= 1))
     import pyvista as pv
     grid = pv.read(out / "map.vtr")

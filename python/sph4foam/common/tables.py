@@ -8,7 +8,7 @@ import numpy as np
 
 from .cli import InputError
 
-__all__ = ["read_table"]
+__all__ = ["read_table", "write_table"]
 
 
 def read_table(path, required=(), blank=None) -> dict:
@@ -54,3 +54,11 @@ def read_table(path, required=(), blank=None) -> dict:
     return out
 
 
+def write_table(path, header, rows, comments=()) -> Path:
+    """A table that read_table reads back: '# ' comment lines, the header, rows of numbers
+    (10 significant digits, nan as nan)."""
+    path = Path(path)
+    lines = [f"# {c}" for c in comments] + [",".join(header)]
+    lines += [",".join(f"{v:.10g}" for v in row) for row in rows]
+    path.write_text("\n".join(lines) + "\n")
+    return path
