@@ -13,6 +13,7 @@ implementation: the per-slice count and SMD of the sliceStatistics function obje
 from __future__ import annotations
 
 import math
+import shutil
 
 import numpy as np
 import pytest
@@ -136,3 +137,9 @@ def test_against_slice_statistics(tmp_path):
     assert grid.n_cells == 20 * 4 and grid.cell_data["count"].sum() == 7
     for name in ("dsd.csv", "axial.csv", "dsd.png", "radial.png", "map.png", "axial.png"):
         assert (out / name).stat().st_size > 0
+    # a restart at t = 0 after a run from t = -1: its table replaces the earlier run's at t >= 0
+    for start in ("-1", "0"):
+        shutil.copytree(case / "postProcessing" / "drops" / "0", case / "postProcessing" / "restarted" / start)
+    res = expect_ok(run_python("sprayStatistics", "-case", str(case), "-droplets", "restarted", "-axis", "1", "0", "0",
+                               "-out", str(tmp_path / "restarted")))
+    assert "1 labelled steps t = 0 to 0, 7 droplets" in res.out, res.tail()
