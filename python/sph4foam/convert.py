@@ -107,8 +107,9 @@ def write_mesh(mesh, path: Path, fmt: str) -> Path:
     if fmt in SCALARS_ONLY:
         data = {(f"{k}_{i}" if v.ndim > 1 else k): _ply_int(v[:, i] if v.ndim > 1 else v)
                 for k, v in data.items() for i in range(v.shape[1] if v.ndim > 1 else 1)}
+    cells = [(c.type, _ply_int(c.data) if fmt in SCALARS_ONLY else c.data) for c in mesh.cells]
     path.parent.mkdir(parents=True, exist_ok=True)
-    meshio.write(path, meshio.Mesh(mesh.points, mesh.cells, point_data=data), file_format=fmt)
+    meshio.write(path, meshio.Mesh(mesh.points, cells, point_data=data), file_format=fmt)
     return path
 
 
