@@ -108,8 +108,14 @@ def alpha_shape(points, alpha: float, dimension: int, point_data: dict | None = 
     out = pv.wrap(f.GetOutput())
     if out.n_faces == 0:
         return pv.PolyData()
-    # triangles only (vtkDelaunay2D also outputs the lone edges and points within alpha)
-    region = pv.PolyData(out.points, faces=out.faces)
+    # triangles only (vtkDelaunay2D also outputs the lone edges and points within alpha),
+    # all counter-clockwise (on a lattice a few come out clockwise), so signed areas add up
+    tri = out.regular_faces.copy()
+    p = np.asarray(out.points)
+    e1, e2 = p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]]
+    cw = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0] < 0
+    tri[cw] = tri[cw][:, [0, 2, 1]]
+    region = pv.PolyData.from_regular_faces(p, tri)
     for k in cloud.point_data:
         region.point_data[k] = cloud.point_data[k]
     return region.clean(tolerance=0.0, point_merging=False)
