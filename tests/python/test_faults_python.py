@@ -21,16 +21,17 @@ import pytest
 
 from faults import assert_unchanged, expect_fatal, expect_ok, run_python, snapshot
 from sphcase import ROOT, TUTORIALS
+from sph4foam.droplets import write_droplet_table
 from sph4foam.particles import write_particles
 
 PACKAGE = ROOT / "python" / "sph4foam"
 VALIDATION = ROOT / "tutorials" / "resources" / "validation"
 
 # every module with a command line (test_every_command_line_is_listed keeps this complete)
-MODULES = ["capillaryWave", "channel", "coflow", "compare", "damBreak", "droplet", "droplets", "dropletsVOF",
+MODULES = ["capillaryWave", "channel", "coflow", "compare", "convert", "damBreak", "droplet", "droplets", "dropletsVOF",
            "front", "massflow", "oscillation", "outletReflection", "particles", "poiseuille", "rayleighPlateau",
            "rayleighTaylor", "runlog",
-           "robustness", "sameState", "stability"]
+           "robustness", "sameState", "stability", "surface"]
 
 TIMES = (0.0, 0.1, 0.2)
 DAMBREAK = TUTORIALS / "damBreak" / "freeSurface"   # a real case, only read
@@ -113,6 +114,9 @@ def inputs(tmp_path_factory):
     (d["vof"] / "postProcessing" / "drops" / "0.7").mkdir(parents=True)
     for f in ("diameter_count.xy", "diameter_volume_sum.xy"):
         (d["vof"] / "postProcessing" / "drops" / "0.7" / f).write_text("0.05\t1\n0.15\t0\n")
+    d["droptrunc"] = _case(root / "droptrunc", (0.0,))              # a droplet table cut short
+    f = write_droplet_table(d["droptrunc"] / "postProcessing" / "droplets" / "0" / "droplets_0.h5", 0.0, 0, [[1, 2]])
+    f.write_bytes(f.read_bytes()[:1500])
     d["file"] = root / "afile"
     d["file"].write_text("not a directory\n")
     return d
@@ -231,6 +235,21 @@ FAULTS = {
     "outlet-density": ("outletReflection", "run --dir {root}/outlet --density thick", ["--density", "thick"]),
     "stability-variant": ("stability", "--list --variants nosuch", ["nosuch", "reference"]),
     "stability-n": ("stability", "--list --n many", ["--n", "many"]),
+    # surface (sphSurface), convert (sphConvert)
+    "surface-missing": ("surface", "-case {missing}", ["{missing}", "no such case"]),
+    "surface-empty": ("surface", "-case {empty}", ["{empty}", "no particle files"]),
+    "surface-trunc": ("surface", "-case {trunc}", ["{trunc}/0/particles.hdf", "truncated"]),
+    "surface-phase": ("surface", "-case {good} -phase oil", ["{good}/0/particles.hdf", "oil", "water"]),
+    "surface-time": ("surface", "-case {good} -time 5", ["{good}", "no particle files selected"]),
+    "surface-alpha": ("surface", "-case {good} -alpha 0", ["-alpha 0", "positive"]),
+    "convert-missing": ("convert", "-case {missing}", ["{missing}", "no such case"]),
+    "convert-empty": ("convert", "-case {empty}", ["{empty}", "no particle files"]),
+    "convert-trunc": ("convert", "-case {trunc}", ["{trunc}/0/particles.hdf", "truncated"]),
+    "convert-no-tables": ("convert", "-case {good} -droplets", ["{good}/postProcessing/droplets", "droplet tables"]),
+    "convert-trunc-table": ("convert", "-case {droptrunc} -droplets",
+                            ["{droptrunc}/postProcessing/droplets/0/droplets_0.h5", "truncated"]),
+    "convert-no-surfaces": ("convert", "-case {good} -surface", ["{good}/postProcessing/surface", "sphSurface"]),
+    "convert-format": ("convert", "-case {good} -format nosuch", ["-format", "nosuch"]),
     # sameState (class 4): nothing silently skipped
     "same-missing": ("sameState", "{missing} {good}", ["{missing}", "no such case"]),
     "same-empty": ("sameState", "{good} {empty}", ["{empty}", "no particle files"]),
