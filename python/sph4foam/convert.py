@@ -109,7 +109,8 @@ def write_mesh(mesh, path: Path, fmt: str) -> Path:
                 for k, v in data.items() for i in range(v.shape[1] if v.ndim > 1 else 1)}
     cells = [(c.type, _ply_int(c.data) if fmt in SCALARS_ONLY else c.data) for c in mesh.cells]
     path.parent.mkdir(parents=True, exist_ok=True)
-    meshio.write(path, meshio.Mesh(mesh.points, cells, point_data=data), file_format=fmt)
+    extra = {"binary": True} if fmt == "stl" else {}   # binary STL: what CAD tools expect, a fifth the size
+    meshio.write(path, meshio.Mesh(mesh.points, cells, point_data=data), file_format=fmt, **extra)
     return path
 
 
