@@ -83,8 +83,9 @@ def test_disordered_sphere_equals_scipy_delaunay(dim):
     # circumcentre c (relative to the first vertex) solves 2 e_k . c = |e_k|^2
     centre = np.linalg.solve(2 * edges, np.sum(edges**2, axis=2)[..., None])[..., 0]
     keep = np.linalg.norm(centre, axis=1) <= 1.5
-    s = alpha_shape(pts, 1.5, dim)
+    s = alpha_shape(pts, 1.5, dim, {"id": np.arange(len(pts))})
     assert enclosed_measure(s, dim) == pytest.approx(size[keep].sum(), rel=1e-12)
+    assert np.array_equal(s.points, pts[s.point_data["id"]])        # the vertices carry their particle's arrays
     assert s.connectivity().point_data["RegionId"].max() == 0      # one piece, no holes torn
 
 
