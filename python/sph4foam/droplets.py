@@ -33,7 +33,8 @@ import numpy as np
 from .common import cli
 from .common.cli import InputError
 
-__all__ = ["DropletTable", "read_droplet_table", "droplet_tables", "read_droplet_series", "droplet_key", "main"]
+__all__ = ["DropletTable", "read_droplet_table", "write_droplet_table", "droplet_tables", "read_droplet_series",
+           "droplet_key", "main"]
 
 
 @dataclass
@@ -67,6 +68,9 @@ class DropletTable:
         return self.ids[self.offsets[k]:self.offsets[k + 1]]
 
 
+_DATASETS = ("time", "timeIndex", "key", "nParticles", "volume", "diameter", "centre", "velocity", "offsets", "ids")
+
+
 def droplet_key(ids) -> str:
     """The key of a droplet: md5 of its sorted ids as little-endian int64, in hex."""
     return hashlib.md5(np.sort(np.asarray(ids, dtype=np.int64)).astype("<i8").tobytes()).hexdigest()
@@ -79,7 +83,16 @@ def read_droplet_table(path) -> DropletTable:
     path = Path(path)
     if not path.is_file():
         raise InputError("no droplet table", path, "run sphFoam with a droplets function object")
-    with h5py.File(path, "r") as f:
+    try:
+        f = h5py.File(path, "r")
+    except OSError:   # truncated, corrupt or not HDF5 at all: name the file, not h5py's words
+        raise InputError("not a readable droplet table (truncated or corrupt HDF5)", path,
+                         "rerun that labelled step (sphFoam -postProcess) or remove the file") from None
+    with f:
+        missing = [k for k in _DATASETS if k not in f]
+        if missing:
+            raise InputError(f"not a droplet table: no {', '.join(missing)}", path,
+                             "give the droplets function object's droplets_<timeIndex>.h5")
         one = lambda k: f[k][()][0]   # noqa: E731
         return DropletTable(
             time=float(one("time")), time_index=int(one("timeIndex")),
@@ -92,6 +105,49 @@ def read_droplet_table(path) -> DropletTable:
             intact_length=float(one("intactLength")), phase=one("phase").decode(),
             connection_distance=float(one("connectionDistance")), min_particles=int(one("minParticles")),
             dimension=int(one("dimension")), dx=float(one("dx")))
+
+
+def write_droplet_table(path, time: float, time_index: int, droplets, *, volume=None, centre=None, velocity=None,
+                        sphericity=None, touches=None, n_dismissed: int = 0, dismissed_particles: int = 0,
+                        intact_length: float = 0.0, phase: str = "water", connection_distance: float = 1.5,
+                        min_particles: int = 5, dimension: int = 3, dx: float = 1.0) -> Path:
+    """Write a table in the droplets function object's layout (synthetic inputs of the analysis tests).
+
+    ``droplets``: one id array per droplet, in any order; rows come out sorted by their smallest id,
+    as the function object writes them. Per-droplet arrays follow the order given. Defaults: volume
+    nParticles dx^dimension, centre and velocity 0, sphericity 1, touches 0; the diameter is the
+    equivalent sphere's (circle's in 2D)."""
+    import h5py
+
+    ids = [np.sort(np.asarray(d, dtype=np.int64)) for d in droplets]
+    n = len(ids)
+    order = np.argsort([d[0] for d in ids], kind="stable") if n else np.zeros(0, dtype=int)
+    count = np.array([len(d) for d in ids], dtype=np.int64)
+    per = lambda a, default, shape=(): (np.full((n, *shape), default, dtype=float) if a is None  # noqa: E731
+                                        else np.asarray(a, dtype=float).reshape(n, *shape))
+    vol = count * dx**dimension if volume is None else np.asarray(volume, dtype=float)
+    diam = (4*vol/np.pi)**0.5 if dimension == 2 else (6*vol/np.pi)**(1/3)
+    cols = {"nParticles": count, "volume": vol, "diameter": diam, "centre": per(centre, 0.0, (3,)),
+            "velocity": per(velocity, 0.0, (3,)), "sphericity": per(sphericity, 1.0),
+            "touches": np.zeros(n, np.uint8) if touches is None else np.asarray(touches, dtype=np.uint8)}
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")   # written aside, then renamed: as the function object does
+    with h5py.File(tmp, "w") as f:
+        f["time"], f["timeIndex"] = np.array([time], float), np.array([time_index], np.int64)
+        f["key"] = np.array([droplet_key(ids[k]).encode() for k in order], dtype="S32")
+        for name, a in cols.items():
+            f[name] = a[order]
+        f["offsets"] = np.concatenate([[0], np.cumsum(count[order])]).astype(np.int64)
+        f["ids"] = np.concatenate([ids[k] for k in order]) if n else np.zeros(0, np.int64)
+        for name, v, t in (("nDismissed", n_dismissed, np.int64), ("dismissedParticles", dismissed_particles, np.int64),
+                           ("intactLength", intact_length, float), ("connectionDistance", connection_distance, float),
+                           ("minParticles", min_particles, np.int64), ("dimension", dimension, np.int64),
+                           ("dx", dx, float)):
+            f[name] = np.array([v], dtype=t)
+        f["phase"] = np.array([phase.encode()], dtype=f"S{max(len(phase), 1)}")
+    tmp.replace(path)
+    return path
 
 
 def droplet_tables(directory) -> list[Path]:
