@@ -8,7 +8,7 @@ import numpy as np
 
 from .cli import InputError
 
-__all__ = ["read_table"]
+__all__ = ["read_table", "write_table"]
 
 
 def read_table(path, required=(), blank=None) -> dict:
@@ -54,3 +54,15 @@ def read_table(path, required=(), blank=None) -> dict:
     return out
 
 
+
+
+def write_table(path, columns: dict, comments=()) -> Path:
+    """Write ``{column: array}`` as the CSV that read_table reads: '#' comment lines, a header, rows."""
+    path = Path(path)
+    names = list(columns)
+    data = np.column_stack([np.asarray(columns[c], dtype=float) for c in names]) if names else np.zeros((0, 0))
+    with open(path, "w") as fh:
+        fh.writelines(f"# {c}\n" for c in comments)
+        fh.write(",".join(names) + "\n")
+        np.savetxt(fh, data.reshape(-1, len(names)), delimiter=",", fmt="%.17g")
+    return path
