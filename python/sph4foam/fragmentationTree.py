@@ -28,7 +28,7 @@ from .droplets import droplet_tables, read_droplet_series, read_droplet_table
 from .fragmentationLinks import TreeBuilder
 from .fragmentationOutput import write_tree
 
-__all__ = ["find_tables", "check_gaps", "build_tree", "summary", "main"]
+__all__ = ["find_tables", "check_gaps", "build_tree", "summary", "parse_vector", "main"]
 
 
 def find_tables(case: Path, name: str | None) -> tuple[str, list[tuple[int, Path]]]:
@@ -90,7 +90,7 @@ def summary(tree: TreeBuilder) -> str:
             f"({kinds[2]} mixed events, {tree.counts['vanished']} droplets vanished, {tree.counts['born']} born)")
 
 
-def _vector(text: str, option: str) -> np.ndarray:
+def parse_vector(text: str, option: str) -> np.ndarray:
     try:
         v = np.array([float(x) for x in text.replace("(", " ").replace(")", " ").split()])
     except ValueError:
@@ -120,7 +120,7 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     if a.bins < 1:
         raise InputError(f"-bins {a.bins}: not a positive number", None, "give e.g. -bins 20")
-    origin = _vector(a.origin, "-origin")
+    origin = parse_vector(a.origin, "-origin")
     name, tables = find_tables(a.case, a.name)
     if not a.allowGaps:
         gaps = check_gaps(tables)
@@ -132,13 +132,13 @@ def main(argv=None) -> int:
     chosen = cli.select_times(timed, a, "labelled steps", a.case / "postProcessing" / name)
     tree = build_tree([f for _, _, f in chosen], a.partial)
     dim = read_droplet_table(chosen[0][2]).dimension
-    axis = _vector(a.axis, "-axis") if a.axis else np.array([0.0, 0, 1] if dim == 3 else [1.0, 0, 0])
+    axis = parse_vector(a.axis, "-axis") if a.axis else np.array([0.0, 0, 1] if dim == 3 else [1.0, 0, 0])
     if not np.linalg.norm(axis):
         raise InputError("-axis is the zero vector", None, "give the spray axis, e.g. -axis '(0 0 1)'")
     axis = axis / np.linalg.norm(axis)
     t0, t1 = tree.frames[0][0], tree.frames[-1][0]
     comments = [f"sphFragmentationTree of {a.case.resolve()} (function object {name})",
-                f"frames {len(tree.frames)} timeSpan {t0!r} {t1!r}",
+                f"frames {len(tree.frames)} timeSpan {t0!r} {t1!r} dimension {dim}",
                 f"axis {' '.join(repr(float(v)) for v in axis)} origin {' '.join(repr(float(v)) for v in origin)}"]
     out = a.outputDir or a.case / "postProcessing" / "fragmentationTree"
     write_tree(out, tree, axis, origin, a.bins, comments)
