@@ -135,8 +135,9 @@ def main(argv=None) -> int:
                 planar=meta["dimension"] == 2)
     act = activity(r, z, grid, t1 - t0)
     out = a.outputDir or a.case / "postProcessing" / "breakupActivity"
+    volume = "2 dr dz per unit depth" if grid.planar else "crown pi (r2^2 - r1^2) dz"
     _write(out, grid, act, [f"sphBreakupActivity of {path.resolve()}: {a.kind} events per volume and time",
-                            f"timeSpan {t0!r} {t1!r}; volume: {'2 dr dz per unit depth' if grid.planar else 'crown pi (r2^2 - r1^2) dz'}"])
+                            f"timeSpan {t0!r} {t1!r}; volume: {volume}"])
     peak = np.unravel_index(np.argmax(act["N_phi"]), act["N_phi"].shape)
     rc, zc = 0.5 * (grid.r_edges[:-1] + grid.r_edges[1:]), 0.5 * (grid.z_edges[:-1] + grid.z_edges[1:])
     print(f"wrote {out}: activity.vtr, activity_rz.csv, axial.csv, radial.csv, activity.png")

@@ -21,6 +21,7 @@ import pytest
 
 from faults import assert_unchanged, expect_fatal, expect_ok, run_python, snapshot
 from sphcase import ROOT, TUTORIALS
+from sph4foam.droplets import write_droplet_table
 from sph4foam.particles import write_particles
 
 PACKAGE = ROOT / "python" / "sph4foam"
@@ -31,6 +32,7 @@ MODULES = ["capillaryWave", "channel", "coflow", "compare", "damBreak", "droplet
            "front", "massflow", "oscillation", "outletReflection", "particles", "poiseuille", "rayleighPlateau",
            "rayleighTaylor", "runlog",
            "robustness", "sameState", "stability"]
+MODULES += ["fragmentationTree", "breakupActivity"]   # issue 13
 
 TIMES = (0.0, 0.1, 0.2)
 DAMBREAK = TUTORIALS / "damBreak" / "freeSurface"   # a real case, only read
@@ -113,6 +115,14 @@ def inputs(tmp_path_factory):
     (d["vof"] / "postProcessing" / "drops" / "0.7").mkdir(parents=True)
     for f in ("diameter_count.xy", "diameter_volume_sum.xy"):
         (d["vof"] / "postProcessing" / "drops" / "0.7" / f).write_text("0.05\t1\n0.15\t0\n")
+    for name, indices in (("treegap", (0, 10, 30)), ("treetrunc", (0, 10, 20))):   # droplet tables
+        for i in indices:
+            write_droplet_table(root / name / "postProcessing" / "drops" / "0" / f"droplets_{i}.h5", i / 100, i,
+                                [np.arange(10)])
+    f = d["treetrunc"] = root / "treetrunc"
+    t = f / "postProcessing" / "drops" / "0" / "droplets_10.h5"
+    t.write_bytes(t.read_bytes()[:1500])
+    d["treegap"] = root / "treegap"
     d["file"] = root / "afile"
     d["file"].write_text("not a directory\n")
     return d
@@ -168,6 +178,20 @@ FAULTS = {
     "massflow-window": ("massflow", "{flowok} --t0 5 --t1 6", ["postProcessing/massFlow", "--t0"]),
     "droplets-missing": ("droplets", "{missing}", ["{missing}/postProcessing/droplets", "droplets function object"]),
     "droplets-name": ("droplets", "{empty} --name drops", ["{empty}/postProcessing/drops"]),
+    # fragmentationTree, breakupActivity
+    "tree-no-tables": ("fragmentationTree", "-case {good}", ["{good}/postProcessing", "no droplet tables"]),
+    "tree-name": ("fragmentationTree", "-case {treegap} -name sprays", ["{treegap}/postProcessing/sprays"]),
+    "tree-gap": ("fragmentationTree", "-case {treegap}", ["{treegap}/postProcessing/drops", "gap",
+                                                          "droplets_10.h5", "droplets_30.h5"]),
+    "tree-trunc": ("fragmentationTree", "-case {treetrunc}",
+                   ["{treetrunc}/postProcessing/drops/0/droplets_10.h5", "truncated"]),
+    "tree-time": ("fragmentationTree", "-case {treegap} -allowGaps -time 5:6",
+                  ["{treegap}/postProcessing/drops", "-time"]),
+    "tree-axis": ("fragmentationTree", "-case {treegap} -allowGaps -axis 0,0", ["-axis", "3 numbers"]),
+    "activity-no-events": ("breakupActivity", "-case {good}",
+                           ["{good}/postProcessing/fragmentationTree/events.csv", "sphFragmentationTree"]),
+    "activity-columns": ("breakupActivity", "-events {csv}", ["{csv}", "kind"]),
+    "activity-nr": ("breakupActivity", "-case {good} -nr many", ["-nr", "many"]),
     # runlog, particles
     "runlog-missing": ("runlog", "{missing}", ["{missing}", "no such case"]),
     "runlog-nolog": ("runlog", "{empty}", ["{empty}/log.sphFoam"]),
