@@ -21,10 +21,12 @@ import numpy as np
 
 from .common.plotting import pyplot
 from .common.tables import write_table
-from .common.vtkseries import write_pvd
+from .common.vtkseries import write_points_vtp, write_pvd
 from .fragmentationLinks import FATES, KINDS
 
 __all__ = ["axial", "spectrum", "write_tree"]
+
+MAX_LINES = 20000   # drawn in the (z, t) figure
 
 
 def axial(position: np.ndarray, axis: np.ndarray, origin: np.ndarray) -> np.ndarray:
@@ -53,12 +55,14 @@ def _polydata(points, lines=None):
     return pd
 
 
-def _event_points(ev: dict, rows, z: np.ndarray):
-    pd = _polydata(ev["position"][rows])
-    for name in ("kind", "time", "mass", "n_mothers", "n_children", "lost", "gained", "partial", "frame"):
-        pd.point_data[name] = np.asarray(ev[name][rows], dtype=np.int64 if name in ("kind", "frame") else float)
-    pd.point_data["z"] = z[rows]
-    return pd
+def _event_arrays(ev: dict, rows, z: np.ndarray) -> dict:
+    """The point attributes of events: as in events.csv."""
+    data = {name: np.asarray(ev[key][rows], dtype=np.int64 if key in ("kind", "frame") else float)
+            for name, key in (("kind", "kind"), ("time", "time"), ("mass", "mass"), ("nMothers", "n_mothers"),
+                              ("nChildren", "n_children"), ("lostFraction", "lost"),
+                              ("gainedFraction", "gained"), ("partial", "partial"), ("frame", "frame"))}
+    data["axial"] = z[rows]
+    return data
 
 
 def _link_lines(nodes: dict, lk: dict, coords_mother, coords_child):
@@ -105,7 +109,11 @@ def write_tree(out: Path, tree, axis: np.ndarray, origin: np.ndarray, bins: int,
     files["spectrum"] = write_table(out / "spectrum.csv", spec,
                                     [*comments, "fragmentation intensity d_child / d_mother of the breakup events"])
     # VTK: the whole tree, then the events of each frame interval as a series
-    _event_points(ev, slice(None), z_event).save(out / "events.vtp")
+    # the whole tree through pyvista (binary); the series' small members as text (write_points_vtp)
+    pd = _polydata(ev["position"])
+    for name, v in _event_arrays(ev, slice(None), z_event).items():
+        pd.point_data[name] = v
+    pd.save(out / "events.vtp")
     files["events.vtp"] = out / "events.vtp"
     _link_lines(nd, lk, nd["centre_last"][lk["mother"]], nd["centre_first"][lk["child"]]).save(out / "links.vtp")
     files["links.vtp"] = out / "links.vtp"
@@ -116,7 +124,7 @@ def write_tree(out: Path, tree, axis: np.ndarray, origin: np.ndarray, bins: int,
     for f in np.unique(ev["frame"]):
         rows = np.flatnonzero(ev["frame"] == f)
         name = series / f"events_{f}.vtp"
-        _event_points(ev, rows, z_event).save(name)
+        write_points_vtp(name, ev["position"][rows], _event_arrays(ev, rows, z_event))
         entries.append((ev["time"][rows[0]], name.relative_to(out)))
     files["events.pvd"] = write_pvd(out / "events.pvd", entries)
     files["spectrum.png"] = _plot_spectrum(out / "spectrum.png", spec, int(brk.sum()))
@@ -163,6 +171,9 @@ def _plot_zt(path: Path, nd, lk, ev, z_event, axis, origin) -> Path:
 
     plt = pyplot()
     tracks, links = _zt_segments(nd, lk, axis, origin)
+    # Agg draws segment by segment: beyond MAX_LINES, every k-th (the VTK file has them all)
+    step = max(1, -(-(len(tracks) + len(links)) // MAX_LINES))
+    tracks, links = tracks[::step], links[::step]
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.add_collection(LineCollection(tracks, colors="0.4", lw=0.8))
     ax.add_collection(LineCollection(links, colors="C0", lw=0.6))
@@ -175,7 +186,7 @@ def _plot_zt(path: Path, nd, lk, ev, z_event, axis, origin) -> Path:
     ax.set_ylabel("t [s]")
     if len(z_event):
         ax.legend(fontsize=8)
-    ax.set_title("fragmentation tree in (z, t)")
+    ax.set_title("fragmentation tree in (z, t)" + (f", every {step}th line" if step > 1 else ""))
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

@@ -145,43 +145,55 @@ def test_partial_threshold(tmp_path):
     assert "0 partial events" in out
 
 
-def random_history(rng, n_frames: int, blobs: int = 20, size: int = 40):
-    """Frames of random splits (into 2 or 3) and merges of pairs, their events counted as made.
-    Every droplet keeps at least 2 particles; ids are never reused."""
+def random_history(rng, n_frames: int, blobs: int = 20, size: int = 40, inflow: int = 0, leave: float = 0.0,
+                   counts: dict | None = None):
+    """Frames (yielded one by one) of random splits (into 2 or 3) and merges of pairs; ``inflow``
+    new blobs a frame and a chance ``leave`` for a droplet to leave whole. ``counts`` gets the
+    events as made: breakup, coalescence, vanished, born. Droplets keep >= 2 particles; ids are
+    never reused."""
+    counts = {} if counts is None else counts
+    counts.update(breakup=0, coalescence=0, vanished=0, born=0)
+    next_id = blobs * size
     drops = [R(k * size, (k + 1) * size) for k in range(blobs)]
-    frames, n_break, n_merge = [], 0, 0
     for f in range(n_frames):
-        frames.append((0.01 * f, 2 * f, drops, [[0, 0, 0]] * len(drops)))
+        yield 0.01 * f, 2 * f, drops, rng.random((len(drops), 3))
         if f == n_frames - 1:
-            break
+            return
         nxt, merging = [], []
         for d in drops:
             u = rng.random()
-            if u < 0.15 and len(d) >= 6:
+            if u < leave:
+                counts["vanished"] += 1
+                continue
+            if u < leave + 0.15 and len(d) >= 6:
                 cuts = np.sort(rng.choice(np.arange(2, len(d) - 1), size=rng.integers(1, 3), replace=False))
                 if np.all(np.diff(np.r_[0, cuts, len(d)]) >= 2):
-                    perm = rng.permutation(d)
-                    nxt += [np.sort(p) for p in np.split(perm, cuts)]
-                    n_break += 1
+                    nxt += [np.sort(p) for p in np.split(rng.permutation(d), cuts)]
+                    counts["breakup"] += 1
                     continue
             (merging if u > 0.9 else nxt).append(d)
         for k in range(0, len(merging) - 1, 2):
             nxt.append(np.concatenate([merging[k], merging[k + 1]]))
-            n_merge += 1
+            counts["coalescence"] += 1
         if len(merging) % 2:
             nxt.append(merging[-1])
+        for _ in range(inflow):
+            nxt.append(R(next_id, next_id + size))
+            next_id += size
+        counts["born"] += inflow
         drops = nxt
-    return frames, n_break, n_merge
 
 
-def test_random_history(tmp_path):
+@pytest.mark.parametrize("inflow, leave", [(0, 0.0), (3, 0.05)])
+def test_random_history(tmp_path, inflow, leave):
     """An independent count: the events the generator made, none partial."""
-    frames, n_break, n_merge = random_history(np.random.default_rng(7), 12)
-    write_frames(tmp_path, frames)
+    made = {}
+    write_frames(tmp_path, random_history(np.random.default_rng(7), 12, inflow=inflow, leave=leave, counts=made))
     t, out = _run(tmp_path)
-    assert n_break > 5 and n_merge > 3
-    assert (f"12 frames, {len(t['droplets']['droplet'])} droplets, {n_break} breakup events, "
-            f"{n_merge} coalescence events, 0 partial events (0 mixed events, 0 droplets vanished, 0 born)") in out
+    assert made["breakup"] > 5 and made["coalescence"] > 3 and (made["vanished"] > 3 or not leave)
+    assert (f"12 frames, {len(t['droplets']['droplet'])} droplets, {made['breakup']} breakup events, "
+            f"{made['coalescence']} coalescence events, 0 partial events (0 mixed events, "
+            f"{made['vanished']} droplets vanished, {made['born']} born)") in out
     assert np.sum(t["events"]["nChildren"][t["events"]["kind"] == 0]) == np.sum(t["spectrum"]["count"])
 
 
