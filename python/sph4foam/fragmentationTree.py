@@ -54,15 +54,17 @@ def find_tables(case: Path, name: str | None) -> tuple[str, list[tuple[int, Path
 
 
 def check_gaps(tables: list[tuple[int, Path]]) -> list[str]:
-    """The gaps in the labelled steps, as sentences: a row of droplets.dat whose table is missing,
-    or a step of timeIndex longer than 1.5 times the usual (most frequent) step."""
+    """The gaps in the labelled steps (tables: those selected), as sentences: a row of droplets.dat
+    in their index range whose table is missing, or a step of timeIndex longer than 1.5 times the
+    usual (most frequent) step."""
     gaps = []
     have = {i for i, _ in tables}
+    first, last = min(have), max(have)
     for d in sorted({f.parent for _, f in tables}):
         dat = d / "droplets.dat"
         if dat.is_file():
             for i in read_droplet_series(dat)["timeIndex"].astype(np.int64):
-                if int(i) not in have:
+                if first <= i <= last and int(i) not in have:
                     gaps.append(f"droplets.dat lists timeIndex {i} but {d / f'droplets_{i}.h5'} is missing")
     idx = np.array([i for i, _ in tables])
     if len(idx) > 2:
@@ -122,14 +124,14 @@ def main(argv=None) -> int:
         raise InputError(f"-bins {a.bins}: not a positive number", None, "give e.g. -bins 20")
     origin = parse_vector(a.origin, "-origin")
     name, tables = find_tables(a.case, a.name)
+    timed = [(_table_time(f), i, f) for i, f in tables]
+    chosen = cli.select_times(timed, a, "labelled steps", a.case / "postProcessing" / name)
     if not a.allowGaps:
-        gaps = check_gaps(tables)
+        gaps = check_gaps([(i, f) for _, i, f in chosen])
         if gaps:
             raise InputError(f"a gap in the labelled steps: {gaps[0]}" + (f" (and {len(gaps) - 1} more)" if
                              len(gaps) > 1 else ""), a.case / "postProcessing" / name,
                              "relabel the missing steps (sphFoam -postProcess) or pass -allowGaps")
-    timed = [(_table_time(f), i, f) for i, f in tables]
-    chosen = cli.select_times(timed, a, "labelled steps", a.case / "postProcessing" / name)
     tree = build_tree([f for _, _, f in chosen], a.partial)
     dim = read_droplet_table(chosen[0][2]).dimension
     axis = parse_vector(a.axis, "-axis") if a.axis else np.array([0.0, 0, 1] if dim == 3 else [1.0, 0, 0])

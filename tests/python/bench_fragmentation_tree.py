@@ -52,7 +52,7 @@ def main() -> int:
         # inflow balances leaving: about a.droplets droplets a frame
         t = time.perf_counter()
         history = random_history(np.random.default_rng(1), frames[-1], blobs=a.droplets, size=a.size,
-                                 inflow=max(a.droplets // 50, 1), leave=0.2, counts=made)
+                                 inflow=max(a.droplets // 20, 1), leave=0.1, counts=made)
         d = write_frames(case, history)
         rows = sum(1 for _ in d.glob("droplets_*.h5"))
         print(f"wrote {rows} tables in {time.perf_counter() - t:.1f} s; made {made}")

@@ -210,6 +210,7 @@ def test_gap(tmp_path):
                        "droplets_30.h5", "gap", fatal="error:")
     assert res.returncode == 2
     assert "3 frames" in _run(tmp_path, "-allowGaps")[1]
+    assert "2 frames" in _run(tmp_path, "-time", "0:0.1")[1]   # the gap is outside the selection
     # droplets.dat names a step whose table is missing
     (d / "droplets.dat").write_text("# Time\ttimeIndex\tnDroplets\tnDismissed\tdismissedParticles\tvolume\t"
                                     "intactLength\n0 0 1 0 0 30 0\n0.1 10 2 0 0 30 0\n0.2 20 4 0 0 30 0\n"
@@ -225,3 +226,10 @@ def test_library_matches_command_line(known):
     _, tables = fragmentationTree.find_tables(case, None)
     tree = fragmentationTree.build_tree([f for _, f in tables])
     np.testing.assert_array_equal(tree.events["time"], t["events"]["time"])
+
+
+def test_empty_frame(tmp_path):
+    """A frame without droplets between two: everything vanishes, then is born."""
+    write_frames(tmp_path, [KNOWN[0], (0.1, 10, [], np.zeros((0, 3))), (0.2, 20, [R(50, 60)], [[0, 0, 0]])])
+    _, out = _run(tmp_path)
+    assert "3 frames, 2 droplets, 0 breakup events" in out and "1 droplets vanished, 1 born" in out, out
