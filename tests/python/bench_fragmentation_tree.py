@@ -4,9 +4,10 @@
 
 Writes a steady synthetic spray (tests/python/test_fragmentation_tree.py random_history: about
 --droplets droplets a frame of about --size particles, splitting, merging, entering and
-leaving) as real droplet tables, then runs the command line on the first N frames in a fresh
-process for each N: its wall time, the time per frame and its peak resident memory (the
-child's ru_maxrss). Streamed reading shows as a peak that does not grow with the frames.
+leaving) as real droplet tables, then for the first N frames, in a fresh process each: the time
+to read and link them (build_tree), to write the files (write_tree), the imports, the peak
+resident memory (ru_maxrss), and the wall time of the whole command line (sphFragmentationTree,
+figures included). Streamed reading shows as a peak that hardly grows with the frames.
 """
 
 from __future__ import annotations
@@ -21,26 +22,50 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path[:0] = [str(Path(__file__).resolve().parent), str(Path(__file__).resolve().parents[2] / "python")]
-from sphcase import ROOT  # noqa: E402
-from test_fragmentation_tree import random_history, write_frames  # noqa: E402
+ROOT = Path(__file__).resolve().parents[2]
+sys.path[:0] = [str(Path(__file__).resolve().parent), str(ROOT / "python")]
 
 
-def _tree(case: Path, out: Path, t1: float) -> tuple[float, float, str]:
-    """Wall time, peak RSS [MB] and summary line of one run in a fresh process."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+def _child(case: str, t1: str, out: str) -> None:
+    """One run, in this fresh process: the phases' times and the peak memory, as one line."""
     t = time.perf_counter()
-    p = subprocess.run([sys.executable, "-m", "sph4foam.fragmentationTree", "-case", str(case), "-time", f":{t1!r}",
-                        "-outputDir", str(out)], capture_output=True, text=True, cwd=ROOT / "python")
-    wall = time.perf_counter() - t
+    from sph4foam import fragmentationTree, fragmentationOutput   # the imports (numpy, scipy, h5py)
+    imports = time.perf_counter() - t
+    _, tables = fragmentationTree.find_tables(Path(case), None)
+    files = [f for i, f in tables if fragmentationTree._table_time(f) <= float(t1)]
+    t = time.perf_counter()
+    tree = fragmentationTree.build_tree(files)
+    build = time.perf_counter() - t
+    t = time.perf_counter()
+    fragmentationOutput.write_tree(Path(out), tree, np.array([0.0, 0, 1]), np.zeros(3), 20, [])
+    write = time.perf_counter() - t
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"{imports} {build} {write} {peak}")
+    print(fragmentationTree.summary(tree))
+
+
+def _tree(case: Path, out: Path, t1: float) -> tuple[list[float], str, float]:
+    """(imports, read + link, write [s], peak RSS [MB]), summary line, wall of the command line."""
+    p = subprocess.run([sys.executable, __file__, "--child", str(case), repr(t1), str(out)], capture_output=True,
+                       text=True, cwd=ROOT / "python")
     if p.returncode:
         sys.exit(p.stderr)
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return wall, max(peak, before) / 1024, p.stdout.strip().splitlines()[-1]
+    figures, line = p.stdout.strip().splitlines()[-2:]
+    t = time.perf_counter()
+    cmd = subprocess.run([sys.executable, "-m", "sph4foam.fragmentationTree", "-case", str(case), "-time",
+                          f":{t1!r}", "-outputDir", str(out)], capture_output=True, text=True, cwd=ROOT / "python")
+    if cmd.returncode:
+        sys.exit(cmd.stderr)
+    return [float(x) for x in figures.split()], line, time.perf_counter() - t
 
 
 def main() -> int:
+    if sys.argv[1:2] == ["--child"]:
+        _child(*sys.argv[2:5])
+        return 0
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    from test_fragmentation_tree import random_history, write_frames   # not in the child: its imports are measured
+
     ap.add_argument("--frames", default="250,500,1000")
     ap.add_argument("--droplets", type=int, default=100, help="droplets a frame, about")
     ap.add_argument("--size", type=int, default=20, help="particles of a new blob")
@@ -56,7 +81,8 @@ def main() -> int:
         d = write_frames(case, history)
         rows = sum(1 for _ in d.glob("droplets_*.h5"))
         print(f"wrote {rows} tables in {time.perf_counter() - t:.1f} s; made {made}")
-        print(f"{'frames':>7} {'droplet rows':>13} {'wall [s]':>9} {'ms/frame':>9} {'peak RSS [MB]':>14}")
+        print(f"{'frames':>7} {'droplet rows':>13} {'read+link [s]':>14} {'ms/frame':>9} {'write [s]':>10} "
+              f"{'imports [s]':>12} {'command [s]':>12} {'peak RSS [MB]':>14}")
         for n in frames:
             import h5py
 
@@ -64,8 +90,9 @@ def main() -> int:
             for k in range(n):
                 with h5py.File(d / f"droplets_{2 * k}.h5", "r") as f:
                     n_rows += len(f["nParticles"])
-            wall, peak, line = _tree(case, Path(tmp) / f"out{n}", 0.01 * (n - 1))
-            print(f"{n:7d} {n_rows:13d} {wall:9.2f} {1e3 * wall / n:9.2f} {peak:14.0f}")
+            (imports, build, write, peak), line, wall = _tree(case, Path(tmp) / f"out{n}", 0.01 * (n - 1))
+            print(f"{n:7d} {n_rows:13d} {build:14.2f} {1e3 * build / n:9.2f} {write:10.2f} {imports:12.2f} "
+                  f"{wall:12.2f} {peak:14.0f}")
         print(line)
     return 0
 
