@@ -96,7 +96,7 @@ def read_droplet_table(path) -> DropletTable:
         one = lambda k: f[k][()][0]   # noqa: E731
         return DropletTable(
             time=float(one("time")), time_index=int(one("timeIndex")),
-            key=f["key"][()].astype(str),   # 32 hex characters: ASCII
+            key=np.array([k.decode() for k in f["key"][()]], dtype=str),
             n_particles=f["nParticles"][()], volume=f["volume"][()], diameter=f["diameter"][()],
             centre=f["centre"][()].reshape(-1, 3), velocity=f["velocity"][()].reshape(-1, 3),
             sphericity=f["sphericity"][()], touches=f["touches"][()].astype(bool),
