@@ -233,3 +233,18 @@ def test_empty_frame(tmp_path):
     write_frames(tmp_path, [KNOWN[0], (0.1, 10, [], np.zeros((0, 3))), (0.2, 20, [R(50, 60)], [[0, 0, 0]])])
     _, out = _run(tmp_path)
     assert "3 frames, 2 droplets, 0 breakup events" in out and "1 droplets vanished, 1 born" in out, out
+
+
+def test_intact_no_events(tmp_path):
+    """One droplet that only grows (an intact sheet fed by an inlet): no event, empty tables with
+    their headers, and sphBreakupActivity on the given grid finds nothing."""
+    from sph4foam import breakupActivity
+
+    write_frames(tmp_path, [(0.1 * k, k, [R(0, 10 + 5 * k)], [[0, 0, 0.1 * k]]) for k in range(4)])
+    t, out = _run(tmp_path)
+    assert "4 frames, 1 droplets, 0 breakup events, 0 coalescence events, 0 partial events" in out
+    assert len(t["events"]["event"]) == 0 and list(t["spectrum"]["count"]) == [0] * 20
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert breakupActivity.main(["-case", str(tmp_path), "-rMax", "1", "-zMin", "0", "-zMax", "1"]) == 0
+    assert "0 breakup events in the grid" in buf.getvalue()
