@@ -5,7 +5,8 @@
 Writes a steady synthetic spray (tests/python/test_fragmentation_tree.py random_history: about
 --droplets droplets a frame of about --size particles, splitting, merging, entering and
 leaving) as real droplet tables, then for the first N frames, in a fresh process each: the time
-to read and link them (build_tree), to write the files (write_tree), the imports, the peak
+to read and link them (build_tree; wall and CPU time, CPU being the figure that holds on
+a shared machine), to write the files (write_tree), the imports, the peak
 resident memory (ru_maxrss), and the wall time of the whole command line (sphFragmentationTree,
 figures included). Streamed reading shows as a peak that hardly grows with the frames.
 """
@@ -33,19 +34,19 @@ def _child(case: str, t1: str, out: str) -> None:
     imports = time.perf_counter() - t
     _, tables = fragmentationTree.find_tables(Path(case), None)
     files = [f for i, f in tables if fragmentationTree._table_time(f) <= float(t1)]
-    t = time.perf_counter()
+    t, cpu = time.perf_counter(), time.process_time()
     tree = fragmentationTree.build_tree(files)
-    build = time.perf_counter() - t
+    build, build_cpu = time.perf_counter() - t, time.process_time() - cpu
     t = time.perf_counter()
     fragmentationOutput.write_tree(Path(out), tree, np.array([0.0, 0, 1]), np.zeros(3), 20, [])
     write = time.perf_counter() - t
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"{imports} {build} {write} {peak}")
+    print(f"{imports} {build} {build_cpu} {write} {peak}")
     print(fragmentationTree.summary(tree))
 
 
 def _tree(case: Path, out: Path, t1: float) -> tuple[list[float], str, float]:
-    """(imports, read + link, write [s], peak RSS [MB]), summary line, wall of the command line."""
+    """(imports, read + link (wall, CPU), write [s], peak RSS [MB]), summary line, the command's wall."""
     p = subprocess.run([sys.executable, __file__, "--child", str(case), repr(t1), str(out)], capture_output=True,
                        text=True, cwd=ROOT / "python")
     if p.returncode:
@@ -81,8 +82,8 @@ def main() -> int:
         d = write_frames(case, history)
         rows = sum(1 for _ in d.glob("droplets_*.h5"))
         print(f"wrote {rows} tables in {time.perf_counter() - t:.1f} s; made {made}")
-        print(f"{'frames':>7} {'droplet rows':>13} {'read+link [s]':>14} {'ms/frame':>9} {'write [s]':>10} "
-              f"{'imports [s]':>12} {'command [s]':>12} {'peak RSS [MB]':>14}")
+        print(f"{'frames':>7} {'droplet rows':>13} {'read+link [s]':>14} {'CPU [s]':>8} {'CPU ms/frame':>13} "
+              f"{'write [s]':>10} {'imports [s]':>12} {'command [s]':>12} {'peak RSS [MB]':>14}")
         for n in frames:
             import h5py
 
@@ -90,8 +91,8 @@ def main() -> int:
             for k in range(n):
                 with h5py.File(d / f"droplets_{2 * k}.h5", "r") as f:
                     n_rows += len(f["nParticles"])
-            (imports, build, write, peak), line, wall = _tree(case, Path(tmp) / f"out{n}", 0.01 * (n - 1))
-            print(f"{n:7d} {n_rows:13d} {build:14.2f} {1e3 * build / n:9.2f} {write:10.2f} {imports:12.2f} "
+            (imports, build, cpu, write, peak), line, wall = _tree(case, Path(tmp) / f"out{n}", 0.01 * (n - 1))
+            print(f"{n:7d} {n_rows:13d} {build:14.2f} {cpu:8.2f} {1e3 * cpu / n:13.2f} {write:10.2f} {imports:12.2f} "
                   f"{wall:12.2f} {peak:14.0f}")
         print(line)
     return 0
