@@ -248,3 +248,43 @@ def test_intact_no_events(tmp_path):
     with contextlib.redirect_stdout(buf):
         assert breakupActivity.main(["-case", str(tmp_path), "-rMax", "1", "-zMin", "0", "-zMax", "1"]) == 0
     assert "0 breakup events in the grid" in buf.getvalue()
+
+
+def test_mixed_event(tmp_path):
+    """A (10) and B (10) exchange halves into C and D in one interval: one mixed event of 2 mothers and
+    2 children, at the barycentre of all four, counted with its own kind and as a breakup in each child's line."""
+    write_frames(tmp_path, [(0.0, 0, [R(0, 10), R(10, 20)], [[0, 0, 0], [0, 0, 2]]),
+                            (0.2, 2, [np.r_[R(0, 5), R(10, 15)], np.r_[R(5, 10), R(15, 20)]],
+                             [[0, 0, 1], [0, 0, 4]])])
+    t, out = _run(tmp_path)
+    ev = t["events"]
+    np.testing.assert_array_equal(ev["kind"], [2])
+    np.testing.assert_allclose(ev["z"], [(0 + 20 + 10 + 40) / 40])
+    np.testing.assert_allclose(ev["time"], [0.1])
+    assert "0 breakup events, 0 coalescence events, 0 partial events (1 mixed events" in out
+    np.testing.assert_array_equal(t["droplets"]["breakups"], [0, 0, 1, 1])
+    assert len(t["links"]["event"]) == 4
+
+
+def test_streamed(tmp_path, monkeypatch):
+    """build_tree holds no more than two tables at any time (a case larger than memory is not loaded)."""
+    import gc
+    import weakref
+
+    from sph4foam import droplets
+
+    write_frames(tmp_path, random_history(np.random.default_rng(3), 8))
+    refs, most = [], [0]
+    real = droplets.read_droplet_table
+
+    def counted(path):
+        gc.collect()
+        most[0] = max(most[0], sum(r() is not None for r in refs))
+        table = real(path)
+        refs.append(weakref.ref(table))
+        return table
+
+    monkeypatch.setattr(fragmentationTree, "read_droplet_table", counted)
+    _, tables = fragmentationTree.find_tables(tmp_path, None)
+    fragmentationTree.build_tree([f for _, f in tables])
+    assert most[0] == 1   # before each read, only the previous frame is still held
