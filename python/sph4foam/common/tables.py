@@ -54,11 +54,19 @@ def read_table(path, required=(), blank=None) -> dict:
     return out
 
 
-def write_table(path, header, rows, comments=()) -> Path:
-    """A table that read_table reads back: '# ' comment lines, the header, rows of numbers
-    (10 significant digits, nan as nan)."""
+def write_table(path, columns: dict, comments=()) -> Path:
+    """Write ``{column: array}`` as the CSV that read_table reads: '#' comment lines, a header, rows."""
     path = Path(path)
-    lines = [f"# {c}" for c in comments] + [",".join(header)]
-    lines += [",".join(f"{v:.10g}" for v in row) for row in rows]
-    path.write_text("\n".join(lines) + "\n")
+    names = list(columns)
+    data = np.column_stack([np.asarray(columns[c], dtype=float) for c in names]) if names else np.zeros((0, 0))
+    with open(path, "w") as fh:
+        fh.writelines(f"# {c}\n" for c in comments)
+        fh.write(",".join(names) + "\n")
+        np.savetxt(fh, data.reshape(-1, len(names)), delimiter=",", fmt="%.17g")
     return path
+
+
+def columns(header, rows) -> dict:
+    """``{name: column}`` of a row-wise table (``rows``: one sequence of numbers per row), for write_table."""
+    data = np.asarray(rows, dtype=float).reshape(-1, len(header))
+    return {name: data[:, k] for k, name in enumerate(header)}
