@@ -21,6 +21,7 @@ import pytest
 from sph4foam.particles import KIND_FLUID, read_particles, time_series
 from sphcase import CASES, copy_case, dambreak_case, run, run_parallel, write
 from test_parallel import SLABS, _clone, decompose_dict
+import sph4foam.probes
 
 HEADER = "FoamFile {{ version 2.0; format ascii; class dictionary; object {}; }}\n"
 
@@ -31,12 +32,10 @@ RI, RO = 0.006, 0.014
 
 
 def read_probe_file(path: Path):
-    """An OpenFOAM probes file: (times, values [time, column(, component)]); the header
-    lines (# ...) skipped, vectors (x y z) split."""
-    rows = [ln.replace("(", " ").replace(")", " ").split() for ln in path.read_text().splitlines()
-            if ln.strip() and not ln.startswith("#")]
-    a = np.array(rows, dtype=float)
-    return a[:, 0], a[:, 1:]
+    """(times, values [time, column]) of a probes file through the package's reader, vectors'
+    components as separate columns."""
+    f = sph4foam.probes.read_probe_file(path)
+    return f.time, f.values.reshape(len(f.time), -1)
 
 
 def cylinder_case(root: Path, dx: float = DX, lz: float = LZ) -> Path:
