@@ -53,9 +53,11 @@ class ArgumentParser(argparse.ArgumentParser):
 
 
 def parser(module: str, doc: str | None, description: str | None = None) -> ArgumentParser:
-    """The parser of ``python -m <module>``, its docstring as the help text."""
-    return ArgumentParser(prog=f"python -m {module}", description=description or doc,
-                          formatter_class=argparse.RawDescriptionHelpFormatter)
+    """The parser of ``python -m <module>``, its docstring as the help text; -help too (OpenFOAM's)."""
+    ap = ArgumentParser(prog=f"python -m {module}", description=description or doc,
+                        formatter_class=argparse.RawDescriptionHelpFormatter, add_help=False)
+    ap.add_argument("-h", "-help", "--help", action="help", help="show this help message and exit")
+    return ap
 
 
 def labelled(item: str) -> str:
