@@ -29,7 +29,7 @@ VALIDATION = ROOT / "tutorials" / "resources" / "validation"
 # every module with a command line (test_every_command_line_is_listed keeps this complete)
 MODULES = ["capillaryWave", "channel", "coflow", "compare", "damBreak", "droplet", "droplets", "dropletsVOF",
            "front", "massflow", "oscillation", "outletReflection", "particles", "poiseuille", "rayleighPlateau",
-           "rayleighTaylor", "runlog",
+           "rayleighTaylor", "report", "runlog",
            "robustness", "sameState", "stability"]
 
 TIMES = (0.0, 0.1, 0.2)
@@ -113,6 +113,16 @@ def inputs(tmp_path_factory):
     (d["vof"] / "postProcessing" / "drops" / "0.7").mkdir(parents=True)
     for f in ("diameter_count.xy", "diameter_volume_sum.xy"):
         (d["vof"] / "postProcessing" / "drops" / "0.7" / f).write_text("0.05\t1\n0.15\t0\n")
+    # sphReport: a figure that is not a PNG, one cut short, a utility's CSV with a short row
+    from PIL import Image
+    for name in ("badfig", "cutfig", "badtable"):
+        d[name] = root / name
+        (d[name] / "postProcessing" / "sphSpectrum").mkdir(parents=True)
+    Image.new("RGB", (64, 48), (200, 30, 30)).save(d["badtable"] / "postProcessing" / "sphSpectrum" / "spectrum.png")
+    (d["badfig"] / "postProcessing" / "sphSpectrum" / "spectrum.png").write_text("a spectrum\n")
+    png = (d["badtable"] / "postProcessing" / "sphSpectrum" / "spectrum.png").read_bytes()
+    (d["cutfig"] / "postProcessing" / "sphSpectrum" / "spectrum.png").write_bytes(png[:len(png) // 2])
+    (d["badtable"] / "postProcessing" / "sphSpectrum" / "peaks.csv").write_text("probe,f\n0,1200\n1\n")
     d["file"] = root / "afile"
     d["file"].write_text("not a directory\n")
     return d
@@ -231,6 +241,14 @@ FAULTS = {
     "outlet-density": ("outletReflection", "run --dir {root}/outlet --density thick", ["--density", "thick"]),
     "stability-variant": ("stability", "--list --variants nosuch", ["nosuch", "reference"]),
     "stability-n": ("stability", "--list --n many", ["--n", "many"]),
+    # report (sphReport): the case, its figures, its tables, its log
+    "report-missing": ("report", "-case {missing}", ["{missing}", "no such case"]),
+    "report-empty": ("report", "-case {empty}", ["{empty}", "nothing to report"]),
+    "report-unfinished": ("report", "-case {unfinished}", ["{unfinished}/log.sphFoam", "Run summary"]),
+    "report-notpng": ("report", "-case {badfig}", ["{badfig}/postProcessing/sphSpectrum/spectrum.png", "not a PNG"]),
+    "report-cutpng": ("report", "-case {cutfig}", ["{cutfig}/postProcessing/sphSpectrum/spectrum.png", "damaged"]),
+    "report-csv": ("report", "-case {badtable}", ["{badtable}/postProcessing/sphSpectrum/peaks.csv", "row 3"]),
+    "report-option": ("report", "-case {good} -latestTime", ["-latestTime"]),
     # sameState (class 4): nothing silently skipped
     "same-missing": ("sameState", "{missing} {good}", ["{missing}", "no such case"]),
     "same-empty": ("sameState", "{good} {empty}", ["{empty}", "no particle files"]),

@@ -1,0 +1,276 @@
+"""sphReport: a case's figures and key numbers on one page, HTML (readable offline) and Markdown.
+
+::
+
+    sphReport [-case DIR] [-title TEXT]
+
+What it collects, by the convention every analysis utility follows (docs/analysis.md):
+
+- **The run**, from ``log.sphFoam`` (sph4foam.runlog): steps, CPU and clock seconds, threads,
+  fluid particles at the end, kernel, cost per particle-step; and each function object's
+  line ``functionObject <name>: <calls> calls, <rows> rows, <seconds> s``.
+- **The function objects**, ``postProcessing/<name>/<startTime>/`` (time-named directories):
+  per object its files and rows; of a droplets object (``droplets.dat``) the labelled steps,
+  the droplets and dismissed clusters at the last one and the intact length (last, mean).
+- **The utilities**, ``postProcessing/sph<Name>/`` (sphFragmentationTree, sphSpectrum, ...;
+  the report's own directory left out): every ``*.png`` below it is a figure, captioned by the
+  PNG's Title text (matplotlib's ``savefig(metadata={"Title": ...})``) or else its file name;
+  every ``*.csv`` is a table ('#' comment lines, a header, rows): shown whole when it has at
+  most 12 rows, else as min, max and last value per numeric column.
+
+Outputs, in ``postProcessing/sphReport/``: ``report.html`` (one self-contained file: images
+embedded as base64 data URIs, styles inline, no network) and ``report.md`` (image links relative
+to it). Exit status 0; 2 on a bad input (one 'error:' line): no such case, nothing to report (no
+figure), a figure that is not a PNG, a CSV row of the wrong length, an unfinished run's log.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .common import cli
+from .common.cli import InputError
+from .droplets import read_droplet_series
+from .runlog import run_cost
+
+__all__ = ["CHAIN", "Figure", "Table", "Report", "collect", "main"]
+
+# the chain's utilities in the order they run (the report's order; others follow by name)
+CHAIN = ("sphFragmentationTree", "sphBreakupActivity", "sphSprayStatistics", "sphSpectrum", "sphSurface",
+         "sphConvert")
+OWN = "sphReport"
+SHORT_TABLE = 12                                   # rows shown whole; longer tables are summarised
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+_FO_LINE = re.compile(r"^functionObject (\S+): (\d+) calls, (\d+) rows, ([0-9.eE+-]+) s")
+
+
+@dataclass
+class Figure:
+    path: Path                 # the PNG
+    rel: str                   # its path relative to the case (the report lists it so)
+    caption: str
+    data: bytes = b""
+
+
+@dataclass
+class Table:
+    rel: str                   # relative to the case
+    header: list[str]
+    rows: list[list[str]]      # shown whole (a short table) or the summary's rows
+    n_rows: int
+    summarised: bool = False
+
+
+@dataclass
+class Report:
+    case: Path
+    title: str
+    run: list[tuple[str, str]] = field(default_factory=list)                 # (what, value)
+    objects: list[tuple[str, str, str]] = field(default_factory=list)        # (name, files, rows)
+    numbers: list[tuple[str, str]] = field(default_factory=list)             # key numbers
+    sections: dict[str, tuple[list[Figure], list[Table]]] = field(default_factory=dict)
+
+    @property
+    def figures(self) -> list[Figure]:
+        return [f for figs, _ in self.sections.values() for f in figs]
+
+
+def fmt(x) -> str:
+    """A number as the report shows it: 4 significant digits, integers whole."""
+    if isinstance(x, str):
+        return x
+    if isinstance(x, int) or (isinstance(x, float) and math.isfinite(x) and x == int(x) and abs(x) < 1e15):
+        return str(int(x))
+    return f"{x:.4g}"
+
+
+def plural(n: int, what: str) -> str:
+    """'1 file', '3 files'."""
+    return f"{n} {what}" + ("" if n == 1 else "s")
+
+
+def _is_time(name: str) -> bool:
+    try:
+        float(name)
+    except ValueError:
+        return False
+    return True
+
+
+# --- the run ----------------------------------------------------------------------------------
+
+def run_numbers(case: Path) -> tuple[list[tuple[str, str]], dict[str, str]]:
+    """The run's figures from log.sphFoam (none without the log) and the function objects' timing
+    lines {name: 'calls, rows, seconds'}. A log without its run summary is an InputError."""
+    log = case / "log.sphFoam"
+    if not log.is_file():
+        return [], {}
+    c = run_cost(case)
+    names = [("steps", "steps"), ("CPU seconds", "cpu_s"), ("clock seconds", "clock_s"), ("threads", "threads"),
+             ("fluid particles at the end", "particles"), ("kernel", "kernel"), ("h/dx", "hByDx"),
+             ("us per particle-step per core", "us_per_particle_step_core")]
+    run = [(what, fmt(c[k])) for what, k in names if c[k] is not None]
+    timing = {}
+    for line in log.read_text(errors="replace").splitlines():
+        m = _FO_LINE.match(line.strip())
+        if m:
+            timing[m.group(1)] = f"{m.group(2)} calls, {m.group(3)} rows, {float(m.group(4)):.3g} s"
+    return run, timing
+
+
+# --- the function objects ---------------------------------------------------------------------
+
+def _data_rows(path: Path) -> int:
+    """Rows of a function object's text file: its lines that are not '#' comments."""
+    with open(path, errors="replace") as fh:
+        return sum(1 for ln in fh if ln.strip() and not ln.lstrip().startswith("#"))
+
+
+def function_objects(case: Path, timing: dict) -> tuple[list, list]:
+    """(name, files, rows) per function object of postProcessing/, and the droplets' key numbers."""
+    objects, numbers = [], []
+    root = case / "postProcessing"
+    for d in sorted(root.iterdir()) if root.is_dir() else []:
+        starts = sorted((s for s in d.iterdir() if s.is_dir() and _is_time(s.name)), key=lambda s: float(s.name))
+        if not d.is_dir() or not starts:
+            continue
+        files = sorted(p for s in starts for p in s.iterdir() if p.is_file())
+        text = [p for p in files if p.suffix != ".h5"]
+        rows = "; ".join(f"{p.name} {_data_rows(p)}" for p in text[:6]) + (" ..." if len(text) > 6 else "")
+        tables = len(files) - len(text)
+        what = plural(len(files), "file") + (f" ({plural(tables, 'HDF5 table')})" if tables else "")
+        if d.name in timing:
+            what += f"; in-run {timing[d.name]}"
+        objects.append((d.name, what, rows))
+        for p in files:
+            if p.name == "droplets.dat":
+                numbers += droplet_numbers(p, case)
+    return objects, numbers
+
+
+def droplet_numbers(path: Path, case: Path) -> list[tuple[str, str]]:
+    """The key numbers of a droplets.dat: steps, droplets at the last one, intact length."""
+    s = read_droplet_series(path)
+    for need in ("Time", "nDroplets", "nDismissed", "intactLength"):
+        if need not in s:
+            raise InputError(f"no column {need}", path, "is this a droplets function object's droplets.dat?")
+    if len(s["Time"]) == 0:
+        raise InputError("no labelled step (no rows)", path, "run the case with its droplets function object")
+    rel = path.relative_to(case)
+    L = s["intactLength"]
+    return [(f"labelled steps ({rel})", fmt(len(s["Time"]))),
+            (f"droplets at t = {fmt(s['Time'][-1])}", fmt(s["nDroplets"][-1])),
+            (f"dismissed clusters at t = {fmt(s['Time'][-1])}", fmt(s["nDismissed"][-1])),
+            ("intact length, last [m]", fmt(L[-1])),
+            ("intact length, mean over the labelled steps [m]", fmt(float(L.mean())))]
+
+
+# --- the utilities' outputs -------------------------------------------------------------------
+
+def read_figure(path: Path, case: Path) -> Figure:
+    """A PNG, its bytes and its caption (the Title text chunk, else the file name)."""
+    data = path.read_bytes()
+    if not data.startswith(PNG_SIGNATURE):
+        raise InputError("not a PNG image", path, "remove it or write the figure again")
+    from PIL import Image
+
+    try:
+        with Image.open(path) as im:
+            im.load()                      # a truncated file fails here, not in the browser
+            text = dict(getattr(im, "text", {}) or {})
+    except (OSError, SyntaxError) as e:
+        raise InputError(f"damaged PNG ({e})", path, "write the figure again") from None
+    caption = text.get("Title") or path.stem.replace("_", " ")
+    if text.get("Description"):
+        caption += ": " + text["Description"]
+    return Figure(path, str(path.relative_to(case)), caption, data)
+
+
+def read_csv(path: Path, case: Path) -> Table:
+    """A utility's CSV ('#' comments, header, rows) as shown: whole, or summarised per column."""
+    with open(path, newline="") as fh:
+        lines = [ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
+    rows = list(csv.reader(lines))
+    if not rows:
+        raise InputError("no header line (an empty table)", path, "write the table again")
+    header, body = [c.strip() for c in rows[0]], rows[1:]
+    for n, r in enumerate(body, 2):
+        if len(r) != len(header):
+            raise InputError(f"row {n} has {len(r)} values for {len(header)} columns", path, "write the table again")
+    rel = str(path.relative_to(case))
+    if len(body) <= SHORT_TABLE:
+        return Table(rel, header, [[_cell(c) for c in r] for r in body], len(body))
+    summary = []
+    for k, name in enumerate(header):
+        vals = [_number(r[k]) for r in body]
+        nums = [v for v in vals if v is not None and math.isfinite(v)]
+        if len(nums) == len(vals):
+            summary.append([name, fmt(min(nums)), fmt(max(nums)), fmt(nums[-1])])
+    return Table(rel, ["column", "min", "max", "last"], summary, len(body), summarised=True)
+
+
+def _number(text: str):
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def _cell(text: str) -> str:
+    v = _number(text)
+    return text.strip() if v is None else fmt(v)
+
+
+def utility_outputs(case: Path) -> dict[str, tuple[list[Figure], list[Table]]]:
+    """{utility: (figures, tables)} of postProcessing/sph<Name>/, in the chain's order."""
+    root = case / "postProcessing"
+    dirs = [d for d in sorted(root.iterdir()) if d.is_dir() and d.name.startswith("sph") and d.name != OWN] \
+        if root.is_dir() else []
+    order = {n: k for k, n in enumerate(CHAIN)}
+    dirs.sort(key=lambda d: (order.get(d.name, len(CHAIN)), d.name))
+    out = {}
+    for d in dirs:
+        figs = [read_figure(p, case) for p in sorted(d.rglob("*.png"))]
+        tables = [read_csv(p, case) for p in sorted(d.rglob("*.csv"))]
+        if figs or tables:
+            out[d.name] = (figs, tables)
+    return out
+
+
+def collect(case, title: str | None = None) -> Report:
+    """Everything the report shows, read from the case (nothing is written)."""
+    case = Path(case)
+    if not case.is_dir():
+        raise InputError("no such case directory", case, "give the case with -case DIR")
+    run, timing = run_numbers(case)
+    objects, numbers = function_objects(case, timing)
+    rep = Report(case, title or case.resolve().name, run, objects, numbers, utility_outputs(case))
+    if not rep.figures:
+        raise InputError("nothing to report: no figure in postProcessing/sph*/", case,
+                         "run the analysis utilities first (docs/analysis.md)")
+    return rep
+
+
+@cli.guard
+def main(argv=None) -> int:
+    ap = cli.parser("sph4foam.report", __doc__)
+    cli.add_case_options(ap)
+    ap.add_argument("-title", "--title", default=None, help="the page's title (default: the case's name)")
+    a = ap.parse_args(argv)
+    from .reportPages import write_report
+
+    rep = collect(a.case, a.title)
+    html, md = write_report(rep, a.case / "postProcessing" / OWN)
+    n_tables = sum(len(t) for _, t in rep.sections.values())
+    print(f"sphReport: {plural(len(rep.figures), 'figure')}, {plural(n_tables, 'table')} -> "
+          f"{html} and {md.name}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
