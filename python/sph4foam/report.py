@@ -2,7 +2,7 @@
 
 ::
 
-    sphReport [-case DIR] [-title TEXT]
+    sphReport [-case DIR] [-time RANGES | -latestTime] [-title TEXT]
 
 What it collects, by the convention every analysis utility follows (docs/analysis.md):
 
@@ -11,7 +11,8 @@ What it collects, by the convention every analysis utility follows (docs/analysi
   line ``functionObject <name>: <calls> calls, <rows> rows, <seconds> s``.
 - **The function objects**, ``postProcessing/<name>/<startTime>/`` (time-named directories):
   per object its files and rows; of a droplets object (``droplets.dat``) the labelled steps,
-  the droplets and dismissed clusters at the last one and the intact length (last, mean).
+  the droplets and dismissed clusters at the last one and the intact length (last, mean);
+  ``-time``/``-latestTime`` choose the labelled steps these are taken over (default all).
 - **The utilities**, ``postProcessing/sph<Name>/`` (sphFragmentationTree, sphSpectrum, ...;
   the report's own directory left out): every ``*.png`` below it is a figure, captioned by the
   PNG's Title text (matplotlib's ``savefig(metadata={"Title": ...})``) or else its file name;
@@ -131,8 +132,9 @@ def _data_rows(path: Path) -> int:
         return sum(1 for ln in fh if ln.strip() and not ln.lstrip().startswith("#"))
 
 
-def function_objects(case: Path, timing: dict) -> tuple[list, list]:
-    """(name, files, rows) per function object of postProcessing/, and the droplets' key numbers."""
+def function_objects(case: Path, timing: dict, args=None) -> tuple[list, list]:
+    """(name, files, rows) per function object of postProcessing/, and the droplets' key numbers
+    (over the labelled steps that args' -time/-latestTime select)."""
     objects, numbers = [], []
     root = case / "postProcessing"
     for d in sorted(root.iterdir()) if root.is_dir() else []:
@@ -149,12 +151,13 @@ def function_objects(case: Path, timing: dict) -> tuple[list, list]:
         objects.append((d.name, what, rows))
         for p in files:
             if p.name == "droplets.dat":
-                numbers += droplet_numbers(p, case)
+                numbers += droplet_numbers(p, case, args)
     return objects, numbers
 
 
-def droplet_numbers(path: Path, case: Path) -> list[tuple[str, str]]:
-    """The key numbers of a droplets.dat: steps, droplets at the last one, intact length."""
+def droplet_numbers(path: Path, case: Path, args=None) -> list[tuple[str, str]]:
+    """The key numbers of a droplets.dat: steps, droplets at the last one, intact length (over the
+    labelled steps args' -time/-latestTime select; None: all)."""
     s = read_droplet_series(path)
     for need in ("Time", "nDroplets", "nDismissed", "intactLength"):
         if need not in s:
@@ -162,12 +165,16 @@ def droplet_numbers(path: Path, case: Path) -> list[tuple[str, str]]:
     if len(s["Time"]) == 0:
         raise InputError("no labelled step (no rows)", path, "run the case with its droplets function object")
     rel = path.relative_to(case)
-    L = s["intactLength"]
-    return [(f"labelled steps ({rel})", fmt(len(s["Time"]))),
-            (f"droplets at t = {fmt(s['Time'][-1])}", fmt(s["nDroplets"][-1])),
-            (f"dismissed clusters at t = {fmt(s['Time'][-1])}", fmt(s["nDismissed"][-1])),
+    steps = [(float(t), k) for k, t in enumerate(s["Time"])]
+    chosen = [k for _, k in (cli.select_times(steps, args, "labelled steps", path) if args else steps)]
+    t, L = s["Time"][chosen], s["intactLength"][chosen]
+    last = chosen[-1]
+    span = f"t = {fmt(t[0])} to {fmt(t[-1])}"
+    return [(f"labelled steps ({rel}), {span}", fmt(len(chosen))),
+            (f"droplets at t = {fmt(t[-1])}", fmt(s["nDroplets"][last])),
+            (f"dismissed clusters at t = {fmt(t[-1])}", fmt(s["nDismissed"][last])),
             ("intact length, last [m]", fmt(L[-1])),
-            ("intact length, mean over the labelled steps [m]", fmt(float(L.mean())))]
+            (f"intact length, mean over {span} [m]", fmt(float(L.mean())))]
 
 
 # --- the utilities' outputs -------------------------------------------------------------------
@@ -242,13 +249,14 @@ def utility_outputs(case: Path) -> dict[str, tuple[list[Figure], list[Table]]]:
     return out
 
 
-def collect(case, title: str | None = None) -> Report:
-    """Everything the report shows, read from the case (nothing is written)."""
+def collect(case, title: str | None = None, args=None) -> Report:
+    """Everything the report shows, read from the case (nothing is written); args: the
+    -time/-latestTime options (None: every labelled step)."""
     case = Path(case)
     if not case.is_dir():
         raise InputError("no such case directory", case, "give the case with -case DIR")
     run, timing = run_numbers(case)
-    objects, numbers = function_objects(case, timing)
+    objects, numbers = function_objects(case, timing, args)
     rep = Report(case, title or case.resolve().name, run, objects, numbers, utility_outputs(case))
     if not rep.figures:
         raise InputError("nothing to report: no figure in postProcessing/sph*/", case,
@@ -260,11 +268,14 @@ def collect(case, title: str | None = None) -> Report:
 def main(argv=None) -> int:
     ap = cli.parser("sph4foam.report", __doc__)
     cli.add_case_options(ap)
+    cli.add_time_options(ap)
     ap.add_argument("-title", "--title", default=None, help="the page's title (default: the case's name)")
     a = ap.parse_args(argv)
     from .reportPages import write_report
 
-    rep = collect(a.case, a.title)
+    if a.time:
+        cli.parse_time_ranges(a.time)          # a bad -time is an error before anything is read
+    rep = collect(a.case, a.title, a)
     html, md = write_report(rep, a.case / "postProcessing" / OWN)
     n_tables = sum(len(t) for _, t in rep.sections.values())
     print(f"sphReport: {plural(len(rep.figures), 'figure')}, {plural(n_tables, 'table')} -> "

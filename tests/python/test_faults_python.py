@@ -115,7 +115,7 @@ def inputs(tmp_path_factory):
         (d["vof"] / "postProcessing" / "drops" / "0.7" / f).write_text("0.05\t1\n0.15\t0\n")
     # sphReport: a figure that is not a PNG, one cut short, a utility's CSV with a short row
     from PIL import Image
-    for name in ("badfig", "cutfig", "badtable"):
+    for name in ("badfig", "cutfig", "badtable", "dropfig"):
         d[name] = root / name
         (d[name] / "postProcessing" / "sphSpectrum").mkdir(parents=True)
     Image.new("RGB", (64, 48), (200, 30, 30)).save(d["badtable"] / "postProcessing" / "sphSpectrum" / "spectrum.png")
@@ -123,6 +123,10 @@ def inputs(tmp_path_factory):
     png = (d["badtable"] / "postProcessing" / "sphSpectrum" / "spectrum.png").read_bytes()
     (d["cutfig"] / "postProcessing" / "sphSpectrum" / "spectrum.png").write_bytes(png[:len(png) // 2])
     (d["badtable"] / "postProcessing" / "sphSpectrum" / "peaks.csv").write_text("probe,f\n0,1200\n1\n")
+    (d["dropfig"] / "postProcessing" / "sphSpectrum" / "spectrum.png").write_bytes(png)
+    (d["dropfig"] / "postProcessing" / "droplets" / "0").mkdir(parents=True)
+    (d["dropfig"] / "postProcessing" / "droplets" / "0" / "droplets.dat").write_text(
+        "# Time\ttimeIndex\tnDroplets\tnDismissed\tdismissedParticles\tvolume\tintactLength\n0.1\t10\t1\t0\t0\t1\t2\n")
     d["file"] = root / "afile"
     d["file"].write_text("not a directory\n")
     return d
@@ -248,7 +252,9 @@ FAULTS = {
     "report-notpng": ("report", "-case {badfig}", ["{badfig}/postProcessing/sphSpectrum/spectrum.png", "not a PNG"]),
     "report-cutpng": ("report", "-case {cutfig}", ["{cutfig}/postProcessing/sphSpectrum/spectrum.png", "damaged"]),
     "report-csv": ("report", "-case {badtable}", ["{badtable}/postProcessing/sphSpectrum/peaks.csv", "row 3"]),
-    "report-option": ("report", "-case {good} -latestTime", ["-latestTime"]),
+    "report-time": ("report", "-case {good} -time soon", ["-time", "soon"]),
+    "report-window": ("report", "-case {dropfig} -time 5:6", ["{dropfig}/postProcessing/droplets/0/droplets.dat",
+                                                              "no labelled steps selected"]),
     # sameState (class 4): nothing silently skipped
     "same-missing": ("sameState", "{missing} {good}", ["{missing}", "no such case"]),
     "same-empty": ("sameState", "{good} {empty}", ["{empty}", "no particle files"]),
