@@ -28,10 +28,10 @@ PACKAGE = ROOT / "python" / "sph4foam"
 VALIDATION = ROOT / "tutorials" / "resources" / "validation"
 
 # every module with a command line (test_every_command_line_is_listed keeps this complete)
-MODULES = ["capillaryWave", "channel", "coflow", "compare", "damBreak", "droplet", "droplets", "dropletsVOF",
+MODULES = ["capillaryWave", "channel", "coflow", "compare", "convert", "damBreak", "droplet", "droplets", "dropletsVOF",
            "front", "massflow", "oscillation", "outletReflection", "particles", "poiseuille", "rayleighPlateau",
            "rayleighTaylor", "report", "runlog",
-           "robustness", "sameState", "spectrum", "sprayStatistics", "stability"]
+           "robustness", "sameState", "spectrum", "sprayStatistics", "stability", "surface"]
 MODULES += ["fragmentationTree", "breakupActivity"]   # issue 13
 
 TIMES = (0.0, 0.1, 0.2)
@@ -149,6 +149,9 @@ def inputs(tmp_path_factory):
         (root / name / "postProcessing" / "probes" / "0").mkdir(parents=True)
         (root / name / "postProcessing" / "probes" / "0" / "p").write_text(probe_header + rows)
     d["droptrunc"], d["onecol"], d["probecut"] = root / "droptrunc", root / "onecol", root / "probecut"
+    d["droptrunc"] = _case(root / "droptrunc", (0.0,))              # a droplet table cut short
+    f = write_droplet_table(d["droptrunc"] / "postProcessing" / "droplets" / "0" / "droplets_0.h5", 0.0, 0, [[1, 2]])
+    f.write_bytes(f.read_bytes()[:1500])
     d["file"] = root / "afile"
     d["file"].write_text("not a directory\n")
     return d
@@ -304,6 +307,21 @@ FAULTS = {
     "report-time": ("report", "-case {good} -time soon", ["-time", "soon"]),
     "report-window": ("report", "-case {dropfig} -time 5:6", ["{dropfig}/postProcessing/droplets/0/droplets.dat",
                                                               "no labelled steps selected"]),
+    # surface (sphSurface), convert (sphConvert)
+    "surface-missing": ("surface", "-case {missing}", ["{missing}", "no such case"]),
+    "surface-empty": ("surface", "-case {empty}", ["{empty}", "no particle files"]),
+    "surface-trunc": ("surface", "-case {trunc}", ["{trunc}/0/particles.hdf", "truncated"]),
+    "surface-phase": ("surface", "-case {good} -phase oil", ["{good}/0/particles.hdf", "oil", "water"]),
+    "surface-time": ("surface", "-case {good} -time 5", ["{good}", "no particle files selected"]),
+    "surface-alpha": ("surface", "-case {good} -alpha 0", ["-alpha 0", "positive"]),
+    "convert-missing": ("convert", "-case {missing}", ["{missing}", "no such case"]),
+    "convert-empty": ("convert", "-case {empty}", ["{empty}", "no particle files"]),
+    "convert-trunc": ("convert", "-case {trunc}", ["{trunc}/0/particles.hdf", "truncated"]),
+    "convert-no-tables": ("convert", "-case {good} -droplets", ["{good}/postProcessing/droplets", "droplet tables"]),
+    "convert-trunc-table": ("convert", "-case {droptrunc} -droplets",
+                            ["{droptrunc}/postProcessing/droplets/0/droplets_0.h5", "truncated"]),
+    "convert-no-surfaces": ("convert", "-case {good} -surface", ["{good}/postProcessing/surface", "sphSurface"]),
+    "convert-format": ("convert", "-case {good} -format nosuch", ["-format", "nosuch"]),
     # sameState (class 4): nothing silently skipped
     "same-missing": ("sameState", "{missing} {good}", ["{missing}", "no such case"]),
     "same-empty": ("sameState", "{good} {empty}", ["{empty}", "no particle files"]),
