@@ -13,9 +13,11 @@ What it collects, by the convention every analysis utility follows (docs/analysi
   per object its files and rows; of a droplets object (``droplets.dat``) the labelled steps,
   the droplets and dismissed clusters at the last one and the intact length (last, mean);
   ``-time``/``-latestTime`` choose the labelled steps these are taken over (default all).
-- **The utilities**, ``postProcessing/sph<Name>/`` (sphFragmentationTree, sphSpectrum, ...;
-  the report's own directory left out): every ``*.png`` below it is a figure, captioned by the
-  PNG's Title text (matplotlib's ``savefig(metadata={"Title": ...})``) or else its file name;
+- **The utilities**: each writes to its directory under ``postProcessing/`` (by default:
+  fragmentationTree, breakupActivity, sphSprayStatistics, sphSpectrum, surface, sphConvert;
+  any other ``postProcessing/sph*/`` follows, by name; the report's own left out). Every
+  ``*.png`` below it is a figure, captioned by the PNG's Title text (matplotlib's
+  ``savefig(metadata={"Title": ...})``) or else its file name (time directories included);
   every ``*.csv`` is a table ('#' comment lines, a header, rows): shown whole when it has at
   most 12 rows, else as min, max and last value per numeric column.
 
@@ -39,11 +41,13 @@ from .common.cli import InputError
 from .droplets import read_droplet_series
 from .runlog import run_cost
 
-__all__ = ["CHAIN", "Figure", "Table", "Report", "collect", "main"]
+__all__ = ["CHAIN", "OWN", "Figure", "Table", "Section", "Report", "collect", "main"]
 
-# the chain's utilities in the order they run (the report's order; others follow by name)
-CHAIN = ("sphFragmentationTree", "sphBreakupActivity", "sphSprayStatistics", "sphSpectrum", "sphSurface",
-         "sphConvert")
+# the chain's utilities in the order they run (the report's order) and the directory under
+# postProcessing/ each writes by default; any other postProcessing/sph*/ follows by name
+CHAIN = {"sphFragmentationTree": "fragmentationTree", "sphBreakupActivity": "breakupActivity",
+         "sphSprayStatistics": "sphSprayStatistics", "sphSpectrum": "sphSpectrum", "sphSurface": "surface",
+         "sphConvert": "sphConvert"}
 OWN = "sphReport"
 SHORT_TABLE = 12                                   # rows shown whole; longer tables are summarised
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -68,17 +72,30 @@ class Table:
 
 
 @dataclass
+class Section:
+    utility: str               # its command (or the directory's name, for one not in the chain)
+    directory: str             # relative to the case
+    figures: list[Figure]
+    tables: list[Table]
+    files: str                 # what else is there: '12 files: 4 .vtu, 8 .xdmf'
+
+
+@dataclass
 class Report:
     case: Path
     title: str
     run: list[tuple[str, str]] = field(default_factory=list)                 # (what, value)
     objects: list[tuple[str, str, str]] = field(default_factory=list)        # (name, files, rows)
     numbers: list[tuple[str, str]] = field(default_factory=list)             # key numbers
-    sections: dict[str, tuple[list[Figure], list[Table]]] = field(default_factory=dict)
+    sections: list[Section] = field(default_factory=list)
 
     @property
     def figures(self) -> list[Figure]:
-        return [f for figs, _ in self.sections.values() for f in figs]
+        return [f for sec in self.sections for f in sec.figures]
+
+    @property
+    def tables(self) -> list[Table]:
+        return [t for sec in self.sections for t in sec.tables]
 
 
 def fmt(x) -> str:
@@ -138,6 +155,8 @@ def function_objects(case: Path, timing: dict, args=None) -> tuple[list, list]:
     objects, numbers = [], []
     root = case / "postProcessing"
     for d in sorted(root.iterdir()) if root.is_dir() else []:
+        if d.name in (*CHAIN.values(), OWN) or d.name.startswith("sph"):
+            continue                       # the utilities' outputs
         starts = sorted((s for s in d.iterdir() if s.is_dir() and _is_time(s.name)), key=lambda s: float(s.name))
         if not d.is_dir() or not starts:
             continue
@@ -233,19 +252,26 @@ def _cell(text: str) -> str:
     return text.strip() if v is None else fmt(v)
 
 
-def utility_outputs(case: Path) -> dict[str, tuple[list[Figure], list[Table]]]:
-    """{utility: (figures, tables)} of postProcessing/sph<Name>/, in the chain's order."""
+def utility_outputs(case: Path) -> list[Section]:
+    """The sections of the utilities' directories that exist: the chain's in its order, then any
+    other postProcessing/sph*/ by name."""
     root = case / "postProcessing"
-    dirs = [d for d in sorted(root.iterdir()) if d.is_dir() and d.name.startswith("sph") and d.name != OWN] \
-        if root.is_dir() else []
-    order = {n: k for k, n in enumerate(CHAIN)}
-    dirs.sort(key=lambda d: (order.get(d.name, len(CHAIN)), d.name))
-    out = {}
-    for d in dirs:
-        figs = [read_figure(p, case) for p in sorted(d.rglob("*.png"))]
-        tables = [read_csv(p, case) for p in sorted(d.rglob("*.csv"))]
-        if figs or tables:
-            out[d.name] = (figs, tables)
+    dirs = [(u, root / d) for u, d in CHAIN.items()]
+    known = set(CHAIN.values()) | {OWN}
+    if root.is_dir():
+        dirs += [(d.name, d) for d in sorted(root.iterdir()) if d.name.startswith("sph") and d.name not in known]
+    out = []
+    for utility, d in dirs:
+        if not d.is_dir():
+            continue
+        files = sorted(p for p in d.rglob("*") if p.is_file() and not p.name.startswith("."))
+        figs = [read_figure(p, case) for p in files if p.suffix == ".png"]
+        tables = [read_csv(p, case) for p in files if p.suffix == ".csv"]
+        kinds = {}
+        for p in files:
+            kinds[p.suffix or p.name] = kinds.get(p.suffix or p.name, 0) + 1
+        what = plural(len(files), "file") + ": " + ", ".join(f"{n} {k}" for k, n in sorted(kinds.items()))
+        out.append(Section(utility, str(d.relative_to(case)), figs, tables, what))
     return out
 
 
@@ -259,7 +285,7 @@ def collect(case, title: str | None = None, args=None) -> Report:
     objects, numbers = function_objects(case, timing, args)
     rep = Report(case, title or case.resolve().name, run, objects, numbers, utility_outputs(case))
     if not rep.figures:
-        raise InputError("nothing to report: no figure in postProcessing/sph*/", case,
+        raise InputError("nothing to report: no figure in the utilities' postProcessing directories", case,
                          "run the analysis utilities first (docs/analysis.md)")
     return rep
 
@@ -277,7 +303,7 @@ def main(argv=None) -> int:
         cli.parse_time_ranges(a.time)          # a bad -time is an error before anything is read
     rep = collect(a.case, a.title, a)
     html, md = write_report(rep, a.case / "postProcessing" / OWN)
-    n_tables = sum(len(t) for _, t in rep.sections.values())
+    n_tables = len(rep.tables)
     print(f"sphReport: {plural(len(rep.figures), 'figure')}, {plural(n_tables, 'table')} -> "
           f"{html} and {md.name}")
     return 0

@@ -60,11 +60,11 @@ def render_html(rep: Report) -> str:
     if rep.objects:
         out += ["<h2>Function objects (postProcessing/)</h2>", _html_table(["name", "files", "rows"], rep.objects)]
     k = 0
-    for name, (figs, tables) in rep.sections.items():
-        out.append(f"<h2>{_e(name)}</h2>")
-        for t in tables:
+    for sec in rep.sections:
+        out.append(f"<h2>{_e(sec.utility)}</h2><p><code>{_e(sec.directory)}/</code>: {_e(sec.files)}</p>")
+        for t in sec.tables:
             out += [f"<p><code>{_e(t.rel)}</code>: {_e(_table_note(t))}</p>", _html_table(t.header, t.rows)]
-        for f in figs:
+        for f in sec.figures:
             k += 1
             uri = "data:image/png;base64," + base64.b64encode(f.data).decode("ascii")
             out.append(f"<figure id=\"fig{k}\"><img src=\"{uri}\" alt=\"{_e(f.caption)}\">"
@@ -90,11 +90,11 @@ def render_markdown(rep: Report, out_dir: Path) -> str:
     if rep.objects:
         lines += ["## Function objects (postProcessing/)", "", *_md_table(["name", "files", "rows"], rep.objects)]
     k = 0
-    for name, (figs, tables) in rep.sections.items():
-        lines += [f"## {name}", ""]
-        for t in tables:
+    for sec in rep.sections:
+        lines += [f"## {sec.utility}", "", f"`{sec.directory}/`: {sec.files}", ""]
+        for t in sec.tables:
             lines += [f"`{t.rel}`: {_table_note(t)}", "", *_md_table(t.header, t.rows)]
-        for f in figs:
+        for f in sec.figures:
             k += 1
             link = Path(os.path.relpath(f.path.resolve(), Path(out_dir).resolve())).as_posix()
             lines += [f"![Figure {k}. {f.caption}]({link})", "", f"*Figure {k}. {f.caption}* (`{f.rel}`)", ""]

@@ -111,11 +111,11 @@ def _check_table(path):
             assert v.min() >= 0 and v.max() <= 1 + 1e-12 or "count" in col.lower(), f"{path}: {col} out of [0, 1]"
 
 
-@pytest.mark.parametrize("name", CHAIN)
+@pytest.mark.parametrize("name", list(CHAIN))
 def test_utility(chain, name):
     case, results = chain
     expect_ok(results[name])
-    out = case / "postProcessing" / name
+    out = case / "postProcessing" / CHAIN[name]
     files = [p for p in out.rglob("*") if p.is_file()] if out.is_dir() else []
     assert files, f"{name} wrote nothing in {out}\n{results[name].tail()}"
     from PIL import Image
@@ -133,8 +133,8 @@ def test_report_lists_every_figure(chain):
     res = expect_ok(results[OWN])
     page = (case / "postProcessing" / OWN / "report.html").read_text()
     md = (case / "postProcessing" / OWN / "report.md").read_text()
-    figures = sorted(p.relative_to(case).as_posix() for name in CHAIN
-                     for p in (case / "postProcessing" / name).rglob("*.png"))
+    figures = sorted(p.relative_to(case).as_posix() for d in CHAIN.values()
+                     for p in (case / "postProcessing" / d).rglob("*.png"))
     assert figures, "the chain drew no figure"
     missing = [f for f in figures if f not in page or f not in md]
     assert not missing, f"the report does not list {missing}"

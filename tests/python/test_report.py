@@ -46,10 +46,10 @@ def make_case(root: Path) -> Path:
     (case / "postProcessing" / "droplets" / "0" / "droplets.dat").write_text(DROPLETS)
     (case / "log.sphFoam").write_text(LOG)
     _figure(case / "postProcessing" / "sphSpectrum" / "spectrum.png", "Probe spectrum")
-    _figure(case / "postProcessing" / "sphFragmentationTree" / "tree.png", "Fragmentation tree", (0.1, 0.3, 0.8))
+    _figure(case / "postProcessing" / "fragmentationTree" / "tree.png", "Fragmentation tree", (0.1, 0.3, 0.8))
     (case / "postProcessing" / "sphSpectrum" / "peaks.csv").write_text("# peaks\nprobe,f,amplitude\n0,1200.5,0.25\n")
     long = "t,n\n" + "".join(f"{0.1 * k:g},{k * k}\n" for k in range(20))
-    (case / "postProcessing" / "sphFragmentationTree" / "events.csv").write_text(long)
+    (case / "postProcessing" / "fragmentationTree" / "events.csv").write_text(long)
     return case
 
 
@@ -64,7 +64,7 @@ def test_lists_figures_and_numbers(reported):
     case, res = reported
     page = (case / "postProcessing" / "sphReport" / "report.html").read_text()
     assert "2 figures, 2 tables" in res.out and "1 file; in-run" in page, res.tail()
-    for rel in ("postProcessing/sphFragmentationTree/tree.png", "postProcessing/sphSpectrum/spectrum.png"):
+    for rel in ("postProcessing/fragmentationTree/tree.png", "postProcessing/sphSpectrum/spectrum.png"):
         assert rel in page
     # the chain's order: the tree before the spectrum, whatever the alphabet says
     assert page.index("<h2>sphFragmentationTree") < page.index("<h2>sphSpectrum")
