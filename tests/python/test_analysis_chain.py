@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import importlib
 import re
+import shlex
 import tomllib
 
 import numpy as np
@@ -52,12 +53,32 @@ def runs(tmp_path_factory):
     return out
 
 
+def allrun_commands() -> dict[str, list[str]]:
+    """The utilities' command lines as the tutorial's Allrun runs them (runAnalysis lines), so
+    that this test runs what the tutorial runs."""
+    text = (TUTORIALS / "planarCoflowJet" / "Allrun").read_text()
+    found = {}
+    for line in text.splitlines():
+        m = re.match(r"runAnalysis (\w+) -case \. (.*?)\s*\|\| exit 1$", line.strip())
+        if m:
+            found[m.group(1)] = shlex.split(m.group(2))
+    assert list(found) == [*CHAIN, OWN], f"the Allrun runs {list(found)}"
+    return found
+
+
 @pytest.fixture(scope="module")
 def chain(runs):
     """Every utility through its command line, in the chain's order, then sphReport."""
     case = runs["sheet"]
-    return case, {name: run_python(MODULES[name], "-case", str(case), cwd=case, timeout=300)
-                  for name in (*CHAIN, OWN)}
+    return case, {name: run_python(MODULES[name], "-case", str(case), *args, cwd=case, timeout=300)
+                  for name, args in allrun_commands().items()}
+
+
+def _intact(case) -> bool:
+    """One droplet at every labelled step: the sheet never broke (this regime, README.md)."""
+    from sph4foam.droplets import read_droplet_series
+    return bool((read_droplet_series(case / "postProcessing" / "droplets" / "0" / "droplets.dat")["nDroplets"]
+                 == 1).all())
 
 
 def test_objects_only_observe(runs):
@@ -94,21 +115,30 @@ def _numbers(rows, k):
     return np.array(out)
 
 
-def _check_table(path):
-    """Non-empty, finite, cumulative columns monotone."""
+def _check_table(path, may_be_empty=False):
+    """A header and rows (may_be_empty: a header at least); numbers finite, except nan where a row
+    counts nothing (count 0: no droplet, the mean is undefined); cumulative columns (Q3, ...cdf,
+    ...cumulative) monotone from 0 to 1 within each group of the first column (slice, probe)."""
     with open(path, newline="") as fh:
         rows = list(csv.reader(ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")))
-    assert len(rows) >= 2, f"{path}: no rows"
-    header, body = rows[0], rows[1:]
+    assert len(rows) >= (1 if may_be_empty else 2), f"{path}: no rows"
+    header, body = [h.strip() for h in rows[0]], rows[1:]
     assert all(len(r) == len(header) for r in body), f"{path}: ragged rows"
+    empty = np.zeros(len(body), bool)
+    if "count" in header:
+        empty = _numbers(body, header.index("count")) == 0
+    groups = _numbers(body, 0) if header[0] in ("slice", "probe") else np.zeros(len(body))
     for k, col in enumerate(header):
         v = _numbers(body, k)
         if v is None:
             continue
-        assert np.isfinite(v).all(), f"{path}: column {col} is not finite"
-        if re.search(r"cumulative|cdf|^F_|_cum", col, re.I):
-            assert (np.diff(v) >= -1e-12 * max(1.0, np.abs(v).max())).all(), f"{path}: {col} decreases"
-            assert v.min() >= 0 and v.max() <= 1 + 1e-12 or "count" in col.lower(), f"{path}: {col} out of [0, 1]"
+        bad = ~np.isfinite(v) & ~(empty & np.isnan(v))
+        assert not bad.any(), f"{path}: column {col} is not finite in rows {np.flatnonzero(bad)[:5] + 2}"
+        if re.fullmatch(r"Q\d", col) or re.search(r"cumulative|cdf", col, re.I):   # q3 is a density
+            for g in np.unique(groups):
+                c = v[groups == g]
+                assert (np.diff(c) >= -1e-12).all() and c.min() >= 0 and c.max() <= 1 + 1e-9, \
+                    f"{path}: {col} is not a cumulative distribution (group {g:g})"
 
 
 @pytest.mark.parametrize("name", list(CHAIN))
@@ -118,14 +148,27 @@ def test_utility(chain, name):
     out = case / "postProcessing" / CHAIN[name]
     files = [p for p in out.rglob("*") if p.is_file()] if out.is_dir() else []
     assert files, f"{name} wrote nothing in {out}\n{results[name].tail()}"
+    # the sheet stays whole: the tree's event tables are empty, and that is the known answer
+    no_events = name in ("sphFragmentationTree", "sphBreakupActivity") and _intact(case)
     from PIL import Image
     for p in files:
         assert p.stat().st_size > 0, p
         if p.suffix == ".csv":
-            _check_table(p)
+            _check_table(p, may_be_empty=no_events)
         elif p.suffix == ".png":
             img = np.asarray(Image.open(p).convert("L"), dtype=float)
             assert img.std() > 1, f"{p}: a blank figure"
+
+
+def test_intact_sheet_has_no_breakup(chain):
+    """Known answer: one droplet at every labelled step, so the tree finds no breakup event
+    and the activity map is zero everywhere."""
+    case, results = chain
+    assert _intact(case)
+    events = (case / "postProcessing" / "fragmentationTree" / "events.csv").read_text()
+    rows = [ln for ln in events.splitlines() if ln.strip() and not ln.startswith("#")]
+    assert rows[0].startswith("event,") and len(rows) == 1, rows[:3]
+    assert "0 breakup events" in results["sphBreakupActivity"].out, results["sphBreakupActivity"].tail()
 
 
 def test_report_lists_every_figure(chain):
