@@ -17,7 +17,7 @@ What it collects, by the convention every analysis utility follows (docs/analysi
   fragmentationTree, breakupActivity, sphSprayStatistics, sphSpectrum, surface, sphConvert;
   any other ``postProcessing/sph*/`` follows, by name; the report's own left out). Every
   ``*.png`` below it is a figure, captioned by the PNG's Title text (matplotlib's
-  ``savefig(metadata={"Title": ...})``) or else its file name (time directories included);
+  ``savefig(metadata={"Title": ...})``) or else its path there (e.g. ``0.001/liquid``);
   every ``*.csv`` is a table ('#' comment lines, a header, rows): shown whole when it has at
   most 12 rows, else as min, max and last value per numeric column.
 
@@ -198,8 +198,9 @@ def droplet_numbers(path: Path, case: Path, args=None) -> list[tuple[str, str]]:
 
 # --- the utilities' outputs -------------------------------------------------------------------
 
-def read_figure(path: Path, case: Path) -> Figure:
-    """A PNG, its bytes and its caption (the Title text chunk, else the file name)."""
+def read_figure(path: Path, case: Path, within: Path | None = None) -> Figure:
+    """A PNG, its bytes and its caption (the Title text chunk, else its path within the
+    utility's directory `within`, e.g. '0.001/liquid', without the suffix)."""
     data = path.read_bytes()
     if not data.startswith(PNG_SIGNATURE):
         raise InputError("not a PNG image", path, "remove it or write the figure again")
@@ -211,7 +212,7 @@ def read_figure(path: Path, case: Path) -> Figure:
             text = dict(getattr(im, "text", {}) or {})
     except (OSError, SyntaxError) as e:
         raise InputError(f"damaged PNG ({e})", path, "write the figure again") from None
-    caption = text.get("Title") or path.stem.replace("_", " ")
+    caption = text.get("Title") or path.relative_to(within or path.parent).with_suffix("").as_posix()
     if text.get("Description"):
         caption += ": " + text["Description"]
     return Figure(path, str(path.relative_to(case)), caption, data)
@@ -265,7 +266,7 @@ def utility_outputs(case: Path) -> list[Section]:
         if not d.is_dir():
             continue
         files = sorted(p for p in d.rglob("*") if p.is_file() and not p.name.startswith("."))
-        figs = [read_figure(p, case) for p in files if p.suffix == ".png"]
+        figs = [read_figure(p, case, d) for p in files if p.suffix == ".png"]
         tables = [read_csv(p, case) for p in files if p.suffix == ".csv"]
         kinds = {}
         for p in files:
