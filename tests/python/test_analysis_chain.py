@@ -89,6 +89,21 @@ def test_objects_only_observe(runs):
         assert (runs["sheet"] / "postProcessing" / f).is_file(), f
 
 
+def test_sheet_known_answers(runs):
+    """The function objects' output against what the sheet is: 0.4 mm of liquid in a 2.4 mm
+    domain (alpha = 1/6 on a slice across it, once past the inlet), reaching the outlet at
+    x = 4 mm (the intact length, from the liquid inlet patch)."""
+    from sph4foam.droplets import read_droplet_series
+    post = runs["sheet"] / "postProcessing"
+    rows = np.loadtxt(post / "volumeProbes" / "0" / "alpha.liquid", comments="#", ndmin=2)
+    assert len(rows) > 50 and np.abs(rows[:, 2] - 1 / 6).max() < 1e-3 / 6, "midLength slice: alpha is not 1/6"
+    s = np.loadtxt(post / "sliceStatistics" / "0" / "sliceStatistics.dat", comments="#", ndmin=2)
+    past_inlet = s[:, 2] >= 0.001                       # sMin: the slices from x = 1 mm on
+    assert np.abs(s[past_inlet, 5] - 1 / 6).max() < 1e-2 / 6 and np.abs(s[:, 5] - 1 / 6).max() < 0.05 / 6
+    L = read_droplet_series(post / "droplets" / "0" / "droplets.dat")["intactLength"]
+    assert ((L > 0.0039) & (L < 0.004)).all(), L
+
+
 def test_entry_points():
     """pyproject.toml names each command, and each resolves to its module's guarded main."""
     scripts = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]
