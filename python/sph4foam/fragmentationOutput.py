@@ -21,7 +21,7 @@ import numpy as np
 
 from .common.plotting import pyplot
 from .common.tables import write_table
-from .common.vtkseries import write_pvd
+from .common.vtkfiles import write_pvd
 from .fragmentationLinks import FATES, KINDS
 
 __all__ = ["axial", "spectrum", "write_tree"]
