@@ -145,43 +145,55 @@ def test_partial_threshold(tmp_path):
     assert "0 partial events" in out
 
 
-def random_history(rng, n_frames: int, blobs: int = 20, size: int = 40):
-    """Frames of random splits (into 2 or 3) and merges of pairs, their events counted as made.
-    Every droplet keeps at least 2 particles; ids are never reused."""
+def random_history(rng, n_frames: int, blobs: int = 20, size: int = 40, inflow: int = 0, leave: float = 0.0,
+                   counts: dict | None = None):
+    """Frames (yielded one by one) of random splits (into 2 or 3) and merges of pairs; ``inflow``
+    new blobs a frame and a chance ``leave`` for a droplet to leave whole. ``counts`` gets the
+    events as made: breakup, coalescence, vanished, born. Droplets keep >= 2 particles; ids are
+    never reused."""
+    counts = {} if counts is None else counts
+    counts.update(breakup=0, coalescence=0, vanished=0, born=0)
+    next_id = blobs * size
     drops = [R(k * size, (k + 1) * size) for k in range(blobs)]
-    frames, n_break, n_merge = [], 0, 0
     for f in range(n_frames):
-        frames.append((0.01 * f, 2 * f, drops, [[0, 0, 0]] * len(drops)))
+        yield 0.01 * f, 2 * f, drops, rng.random((len(drops), 3))
         if f == n_frames - 1:
-            break
+            return
         nxt, merging = [], []
         for d in drops:
             u = rng.random()
-            if u < 0.15 and len(d) >= 6:
+            if u < leave:
+                counts["vanished"] += 1
+                continue
+            if u < leave + 0.15 and len(d) >= 6:
                 cuts = np.sort(rng.choice(np.arange(2, len(d) - 1), size=rng.integers(1, 3), replace=False))
                 if np.all(np.diff(np.r_[0, cuts, len(d)]) >= 2):
-                    perm = rng.permutation(d)
-                    nxt += [np.sort(p) for p in np.split(perm, cuts)]
-                    n_break += 1
+                    nxt += [np.sort(p) for p in np.split(rng.permutation(d), cuts)]
+                    counts["breakup"] += 1
                     continue
             (merging if u > 0.9 else nxt).append(d)
         for k in range(0, len(merging) - 1, 2):
             nxt.append(np.concatenate([merging[k], merging[k + 1]]))
-            n_merge += 1
+            counts["coalescence"] += 1
         if len(merging) % 2:
             nxt.append(merging[-1])
+        for _ in range(inflow):
+            nxt.append(R(next_id, next_id + size))
+            next_id += size
+        counts["born"] += inflow
         drops = nxt
-    return frames, n_break, n_merge
 
 
-def test_random_history(tmp_path):
+@pytest.mark.parametrize("inflow, leave", [(0, 0.0), (3, 0.05)])
+def test_random_history(tmp_path, inflow, leave):
     """An independent count: the events the generator made, none partial."""
-    frames, n_break, n_merge = random_history(np.random.default_rng(7), 12)
-    write_frames(tmp_path, frames)
+    made = {}
+    write_frames(tmp_path, random_history(np.random.default_rng(7), 12, inflow=inflow, leave=leave, counts=made))
     t, out = _run(tmp_path)
-    assert n_break > 5 and n_merge > 3
-    assert (f"12 frames, {len(t['droplets']['droplet'])} droplets, {n_break} breakup events, "
-            f"{n_merge} coalescence events, 0 partial events (0 mixed events, 0 droplets vanished, 0 born)") in out
+    assert made["breakup"] > 5 and made["coalescence"] > 3 and (made["vanished"] > 3 or not leave)
+    assert (f"12 frames, {len(t['droplets']['droplet'])} droplets, {made['breakup']} breakup events, "
+            f"{made['coalescence']} coalescence events, 0 partial events (0 mixed events, "
+            f"{made['vanished']} droplets vanished, {made['born']} born)") in out
     assert np.sum(t["events"]["nChildren"][t["events"]["kind"] == 0]) == np.sum(t["spectrum"]["count"])
 
 
@@ -198,6 +210,7 @@ def test_gap(tmp_path):
                        "droplets_30.h5", "gap", fatal="error:")
     assert res.returncode == 2
     assert "3 frames" in _run(tmp_path, "-allowGaps")[1]
+    assert "2 frames" in _run(tmp_path, "-time", "0:0.1")[1]   # the gap is outside the selection
     # droplets.dat names a step whose table is missing
     (d / "droplets.dat").write_text("# Time\ttimeIndex\tnDroplets\tnDismissed\tdismissedParticles\tvolume\t"
                                     "intactLength\n0 0 1 0 0 30 0\n0.1 10 2 0 0 30 0\n0.2 20 4 0 0 30 0\n"
@@ -213,3 +226,65 @@ def test_library_matches_command_line(known):
     _, tables = fragmentationTree.find_tables(case, None)
     tree = fragmentationTree.build_tree([f for _, f in tables])
     np.testing.assert_array_equal(tree.events["time"], t["events"]["time"])
+
+
+def test_empty_frame(tmp_path):
+    """A frame without droplets between two: everything vanishes, then is born."""
+    write_frames(tmp_path, [KNOWN[0], (0.1, 10, [], np.zeros((0, 3))), (0.2, 20, [R(50, 60)], [[0, 0, 0]])])
+    _, out = _run(tmp_path)
+    assert "3 frames, 2 droplets, 0 breakup events" in out and "1 droplets vanished, 1 born" in out, out
+
+
+def test_intact_no_events(tmp_path):
+    """One droplet that only grows (an intact sheet fed by an inlet): no event, empty tables with
+    their headers, and sphBreakupActivity on the given grid finds nothing."""
+    from sph4foam import breakupActivity
+
+    write_frames(tmp_path, [(0.1 * k, k, [R(0, 10 + 5 * k)], [[0, 0, 0.1 * k]]) for k in range(4)])
+    t, out = _run(tmp_path)
+    assert "4 frames, 1 droplets, 0 breakup events, 0 coalescence events, 0 partial events" in out
+    assert len(t["events"]["event"]) == 0 and list(t["spectrum"]["count"]) == [0] * 20
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert breakupActivity.main(["-case", str(tmp_path), "-rMax", "1", "-zMin", "0", "-zMax", "1"]) == 0
+    assert "0 breakup events in the grid" in buf.getvalue()
+
+
+def test_mixed_event(tmp_path):
+    """A (10) and B (10) exchange halves into C and D in one interval: one mixed event of 2 mothers and
+    2 children, at the barycentre of all four, counted with its own kind and as a breakup in each child's line."""
+    write_frames(tmp_path, [(0.0, 0, [R(0, 10), R(10, 20)], [[0, 0, 0], [0, 0, 2]]),
+                            (0.2, 2, [np.r_[R(0, 5), R(10, 15)], np.r_[R(5, 10), R(15, 20)]],
+                             [[0, 0, 1], [0, 0, 4]])])
+    t, out = _run(tmp_path)
+    ev = t["events"]
+    np.testing.assert_array_equal(ev["kind"], [2])
+    np.testing.assert_allclose(ev["z"], [(0 + 20 + 10 + 40) / 40])
+    np.testing.assert_allclose(ev["time"], [0.1])
+    assert "0 breakup events, 0 coalescence events, 0 partial events (1 mixed events" in out
+    np.testing.assert_array_equal(t["droplets"]["breakups"], [0, 0, 1, 1])
+    assert len(t["links"]["event"]) == 4
+
+
+def test_streamed(tmp_path, monkeypatch):
+    """build_tree holds no more than two tables at any time (a case larger than memory is not loaded)."""
+    import gc
+    import weakref
+
+    from sph4foam import droplets
+
+    write_frames(tmp_path, random_history(np.random.default_rng(3), 8))
+    refs, most = [], [0]
+    real = droplets.read_droplet_table
+
+    def counted(path):
+        gc.collect()
+        most[0] = max(most[0], sum(r() is not None for r in refs))
+        table = real(path)
+        refs.append(weakref.ref(table))
+        return table
+
+    monkeypatch.setattr(fragmentationTree, "read_droplet_table", counted)
+    _, tables = fragmentationTree.find_tables(tmp_path, None)
+    fragmentationTree.build_tree([f for _, f in tables])
+    assert most[0] == 1   # before each read, only the previous frame is still held
