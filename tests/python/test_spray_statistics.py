@@ -13,6 +13,7 @@ implementation: the per-slice count and SMD of the sliceStatistics function obje
 from __future__ import annotations
 
 import math
+import shutil
 
 import numpy as np
 import pytest
@@ -20,6 +21,7 @@ import scipy.stats
 
 from dropletcase import SLICES, circle, droplet_case, drops
 from faults import expect_ok, run_python
+from sph4foam.common.tables import read_table
 from sph4foam.dropSize import rosin_rammler_cdf, rosin_rammler_fit, sauter_mean_diameter, volume_distribution
 from sph4foam.sprayStatistics import Droplets, axial_frame, crown_volume, radial_profile, rz_map
 from sphcase import run
@@ -52,7 +54,8 @@ def test_equal_weights_is_scipy_weibull_fit():
     q, _, X = scipy.stats.weibull_min.fit(d, floc=0)
     f = rosin_rammler_fit(d)
     assert f.q == pytest.approx(q, rel=1e-4) and f.X == pytest.approx(X, rel=1e-4)
-    assert math.isnan(rosin_rammler_fit([1e-4, 1e-4]).X)                # one size: no fit
+    assert math.isnan(rosin_rammler_fit([1e-4] * 6).X)                  # one size: no fit
+    assert math.isnan(rosin_rammler_fit([1e-4, 2e-4, 3e-4, 4e-4]).X)     # too few droplets
 
 
 def test_smd_and_volume_distribution():
@@ -93,6 +96,12 @@ def test_map_per_crown_volume_and_frame():
     assert count.tolist() == [2, 1] and Ua[0] == pytest.approx((0 * 1 + 1 * 8) / 9)   # volume-weighted
 
 
+def _table(path):
+    """A CSV of the utility as an array, its columns in order (read back by read_table)."""
+    t = read_table(path)
+    return np.column_stack([v for k, v in t.items() if k != "comments"])
+
+
 # circles of several sizes along x, at two heights (r from the axis line y = 0.075)
 BLOBS = (circle("a", 0.03, 0.05, 0.012) + circle("b", 0.08, 0.1, 0.02) + circle("c", 0.13, 0.04, 0.015)
          + circle("d", 0.21, 0.09, 0.025) + circle("e", 0.26, 0.06, 0.01) + circle("f", 0.17, 0.125, 0.008)
@@ -108,19 +117,29 @@ def test_against_slice_statistics(tmp_path):
     assert "7 droplets" in res.out, res.tail()
     out = case / "postProcessing" / "sphSprayStatistics"
     assert "slice 0 [0, 0.05): 2 droplets" in res.out, res.tail()
-    ours = np.loadtxt(out / "slices.csv", delimiter=",", comments="#", skiprows=3, ndmin=2)
+    ours = _table(out / "slices.csv")
     ref = np.loadtxt(case / "postProcessing" / "slices" / "0" / "sliceStatistics.dat", ndmin=2)
     assert ours[:, 1:3] == pytest.approx(ref[:, 2:4], abs=1e-12)
     assert ours[:, 3].tolist() == ref[:, 4].tolist()
     have = ref[:, 4] > 0
     assert ours[have, 4] == pytest.approx(ref[have, 6], rel=1e-9) and np.isnan(ours[~have, 4]).all()
-    radial = np.loadtxt(out / "radial.csv", delimiter=",", comments="#", skiprows=3, ndmin=2)
+    dsd = _table(out / "dsd.csv")
+    for k in range(6):                                                    # monotone, ending at 1
+        Q3 = dsd[dsd[:, 0] == k, 4]
+        assert np.all(np.diff(Q3) >= 0) and Q3[-1] == pytest.approx(1.0 if ref[k, 4] else 0.0)
+    radial = _table(out / "radial.csv")
     filled = radial[:, 3] > 0
     assert radial[:, 3].sum() == 7 and np.all(radial[filled, 4:] == 0)    # at rest
-    cells = np.loadtxt(out / "map.csv", delimiter=",", comments="#", skiprows=3, ndmin=2)
+    cells = _table(out / "map.csv")
     assert cells[:, 4].sum() == 7 and np.all((cells[cells[:, 4] > 0, 7] > 0.8) & (cells[cells[:, 4] > 0, 7] <= 1))
     import pyvista as pv
     grid = pv.read(out / "map.vtr")
     assert grid.n_cells == 20 * 4 and grid.cell_data["count"].sum() == 7
     for name in ("dsd.csv", "axial.csv", "dsd.png", "radial.png", "map.png", "axial.png"):
         assert (out / name).stat().st_size > 0
+    # a restart at t = 0 after a run from t = -1: its table replaces the earlier run's at t >= 0
+    for start in ("-1", "0"):
+        shutil.copytree(case / "postProcessing" / "drops" / "0", case / "postProcessing" / "restarted" / start)
+    res = expect_ok(run_python("sprayStatistics", "-case", str(case), "-droplets", "restarted", "-axis", "1", "0", "0",
+                               "-out", str(tmp_path / "restarted")))
+    assert "1 labelled steps t = 0 to 0, 7 droplets" in res.out, res.tail()

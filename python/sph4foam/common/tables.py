@@ -8,7 +8,7 @@ import numpy as np
 
 from .cli import InputError
 
-__all__ = ["read_table", "write_table"]
+__all__ = ["read_table", "write_table", "columns"]
 
 
 def read_table(path, required=(), blank=None) -> dict:
@@ -66,3 +66,9 @@ def write_table(path, columns: dict, comments=()) -> Path:
         fh.write(",".join(names) + "\n")
         np.savetxt(fh, data.reshape(-1, len(names)), delimiter=",", fmt="%.17g")
     return path
+
+
+def columns(header, rows) -> dict:
+    """``{name: column}`` of rows (tuples in the order of header), for write_table."""
+    data = np.asarray(rows, dtype=float).reshape(-1, len(header))
+    return {name: data[:, k] for k, name in enumerate(header)}
