@@ -155,10 +155,10 @@ def function_objects(case: Path, timing: dict, args=None) -> tuple[list, list]:
     objects, numbers = [], []
     root = case / "postProcessing"
     for d in sorted(root.iterdir()) if root.is_dir() else []:
-        if d.name in (*CHAIN.values(), OWN) or d.name.startswith("sph"):
-            continue                       # the utilities' outputs
+        if not d.is_dir() or d.name in (*CHAIN.values(), OWN) or d.name.startswith("sph"):
+            continue                       # a stray file, or the utilities' outputs
         starts = sorted((s for s in d.iterdir() if s.is_dir() and _is_time(s.name)), key=lambda s: float(s.name))
-        if not d.is_dir() or not starts:
+        if not starts:
             continue
         files = sorted(p for s in starts for p in s.iterdir() if p.is_file())
         text = [p for p in files if p.suffix != ".h5"]

@@ -45,6 +45,7 @@ def make_case(root: Path) -> Path:
     (case / "postProcessing" / "droplets" / "0").mkdir(parents=True)
     (case / "postProcessing" / "droplets" / "0" / "droplets.dat").write_text(DROPLETS)
     (case / "log.sphFoam").write_text(LOG)
+    (case / "postProcessing" / "notes.txt").write_text("a stray file is neither an object nor a utility\n")
     _figure(case / "postProcessing" / "sphSpectrum" / "spectrum.png", "Probe spectrum")
     _figure(case / "postProcessing" / "fragmentationTree" / "tree.png", "Fragmentation tree", (0.1, 0.3, 0.8))
     (case / "postProcessing" / "sphSpectrum" / "peaks.csv").write_text("# peaks\nprobe,f,amplitude\n0,1200.5,0.25\n")
