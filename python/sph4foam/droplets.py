@@ -94,17 +94,21 @@ def read_droplet_table(path) -> DropletTable:
             raise InputError(f"not a droplet table: no {', '.join(missing)}", path,
                              "give the droplets function object's droplets_<timeIndex>.h5")
         one = lambda k: f[k][()][0]   # noqa: E731
-        return DropletTable(
-            time=float(one("time")), time_index=int(one("timeIndex")),
-            key=np.array([k.decode() for k in f["key"][()]], dtype=str),
-            n_particles=f["nParticles"][()], volume=f["volume"][()], diameter=f["diameter"][()],
-            centre=f["centre"][()].reshape(-1, 3), velocity=f["velocity"][()].reshape(-1, 3),
-            sphericity=f["sphericity"][()], touches=f["touches"][()].astype(bool),
-            offsets=f["offsets"][()], ids=f["ids"][()],
-            n_dismissed=int(one("nDismissed")), dismissed_particles=int(one("dismissedParticles")),
-            intact_length=float(one("intactLength")), phase=one("phase").decode(),
-            connection_distance=float(one("connectionDistance")), min_particles=int(one("minParticles")),
-            dimension=int(one("dimension")), dx=float(one("dx")))
+        try:
+            return DropletTable(
+                time=float(one("time")), time_index=int(one("timeIndex")),
+                key=np.array([k.decode() for k in f["key"][()]], dtype=str),
+                n_particles=f["nParticles"][()], volume=f["volume"][()], diameter=f["diameter"][()],
+                centre=f["centre"][()].reshape(-1, 3), velocity=f["velocity"][()].reshape(-1, 3),
+                sphericity=f["sphericity"][()], touches=f["touches"][()].astype(bool),
+                offsets=f["offsets"][()], ids=f["ids"][()],
+                n_dismissed=int(one("nDismissed")), dismissed_particles=int(one("dismissedParticles")),
+                intact_length=float(one("intactLength")), phase=one("phase").decode(),
+                connection_distance=float(one("connectionDistance")), min_particles=int(one("minParticles")),
+                dimension=int(one("dimension")), dx=float(one("dx")))
+        except (OSError, KeyError) as e:   # a dataset missing or damaged inside (truncated while written?)
+            raise InputError(f"not a droplet table, or a truncated one ({type(e).__name__}: {e})", path,
+                             "give a droplets_<timeIndex>.h5 written by the droplets function object") from None
 
 
 def write_droplet_table(path, time: float, time_index: int, droplets, *, volume=None, centre=None, velocity=None,

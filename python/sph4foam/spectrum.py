@@ -43,7 +43,7 @@ import numpy as np
 from .common import cli
 from .common.cli import InputError
 from .common.plotting import pyplot
-from .common.tables import columns, write_table
+from .common.tables import write_table
 from .droplets import read_droplet_series
 from .probes import ProbeFile, probe_fields, read_probe_file, read_probe_series, start_directories
 
@@ -155,7 +155,7 @@ def _indices(text: str, what: str) -> list[int]:
 
 
 def _write_csv(path: Path, header: list[str], cols, comments=()) -> None:
-    write_table(path, columns(header, np.column_stack(cols)), comments)
+    write_table(path, dict(zip(header, cols)), comments)
 
 
 def _spectra(a, rec: ProbeFile, out: Path) -> list[str]:

@@ -30,7 +30,7 @@ VALIDATION = ROOT / "tutorials" / "resources" / "validation"
 # every module with a command line (test_every_command_line_is_listed keeps this complete)
 MODULES = ["capillaryWave", "channel", "coflow", "compare", "convert", "damBreak", "droplet", "droplets", "dropletsVOF",
            "front", "massflow", "oscillation", "outletReflection", "particles", "poiseuille", "rayleighPlateau",
-           "rayleighTaylor", "runlog",
+           "rayleighTaylor", "report", "runlog",
            "robustness", "sameState", "spectrum", "sprayStatistics", "stability", "surface"]
 MODULES += ["fragmentationTree", "breakupActivity"]   # issue 13
 
@@ -115,21 +115,20 @@ def inputs(tmp_path_factory):
     (d["vof"] / "postProcessing" / "drops" / "0.7").mkdir(parents=True)
     for f in ("diameter_count.xy", "diameter_volume_sum.xy"):
         (d["vof"] / "postProcessing" / "drops" / "0.7" / f).write_text("0.05\t1\n0.15\t0\n")
-    d["droptrunc"] = _case(root / "droptrunc", (0.0,))              # a droplet table cut short
-    f = write_droplet_table(d["droptrunc"] / "postProcessing" / "droplets" / "0" / "droplets_0.h5", 0.0, 0, [[1, 2]])
-    f.write_bytes(f.read_bytes()[:1500])
-    probe_header = "# Probe 0 (0 0 0)\n#           Probe                 0\n#            Time\n"
-    for name, rows in (("onecol", "0\n1e-05\n"), ("probecut", "0 1\n1e-05 2\n2e-05\n")):
-        (root / name / "postProcessing" / "probes" / "0").mkdir(parents=True)
-        (root / name / "postProcessing" / "probes" / "0" / "p").write_text(probe_header + rows)
-    d["onecol"], d["probecut"] = root / "onecol", root / "probecut"
-    d["intactcut"] = root / "intactcut"                            # good probes, droplets.dat cut in a row
-    (d["intactcut"] / "postProcessing" / "probes" / "0").mkdir(parents=True)
-    (d["intactcut"] / "postProcessing" / "probes" / "0" / "p").write_text(
-        probe_header + "".join(f"{k * 1e-5:g} {k % 3}\n" for k in range(10)))
-    (d["intactcut"] / "postProcessing" / "droplets" / "0").mkdir(parents=True)
-    (d["intactcut"] / "postProcessing" / "droplets" / "0" / "droplets.dat").write_text(
-        "# Time\ttimeIndex\tnDroplets\tnDismissed\tdismissedParticles\tvolume\tintactLength\n0 0 1 0 0 1 0.1\n1e-05 1 1\n")
+    # sphReport: a figure that is not a PNG, one cut short, a utility's CSV with a short row
+    from PIL import Image
+    for name in ("badfig", "cutfig", "badtable", "dropfig"):
+        d[name] = root / name
+        (d[name] / "postProcessing" / "sphSpectrum").mkdir(parents=True)
+    Image.new("RGB", (64, 48), (200, 30, 30)).save(d["badtable"] / "postProcessing" / "sphSpectrum" / "spectrum.png")
+    (d["badfig"] / "postProcessing" / "sphSpectrum" / "spectrum.png").write_text("a spectrum\n")
+    png = (d["badtable"] / "postProcessing" / "sphSpectrum" / "spectrum.png").read_bytes()
+    (d["cutfig"] / "postProcessing" / "sphSpectrum" / "spectrum.png").write_bytes(png[:len(png) // 2])
+    (d["badtable"] / "postProcessing" / "sphSpectrum" / "peaks.csv").write_text("probe,f\n0,1200\n1\n")
+    (d["dropfig"] / "postProcessing" / "sphSpectrum" / "spectrum.png").write_bytes(png)
+    (d["dropfig"] / "postProcessing" / "droplets" / "0").mkdir(parents=True)
+    (d["dropfig"] / "postProcessing" / "droplets" / "0" / "droplets.dat").write_text(
+        "# Time\ttimeIndex\tnDroplets\tnDismissed\tdismissedParticles\tvolume\tintactLength\n0.1\t10\t1\t0\t0\t1\t2\n")
     for name, indices in (("treegap", (0, 10, 30)), ("treetrunc", (0, 10, 20))):   # droplet tables
         for i in indices:
             write_droplet_table(root / name / "postProcessing" / "drops" / "0" / f"droplets_{i}.h5", i / 100, i,
@@ -138,6 +137,28 @@ def inputs(tmp_path_factory):
     t = f / "postProcessing" / "drops" / "0" / "droplets_10.h5"
     t.write_bytes(t.read_bytes()[:1500])
     d["treegap"] = root / "treegap"
+    # sphSprayStatistics, sphSpectrum: a truncated droplet table, probe files with one column or a cut row
+    tables = root / "droptrunc" / "postProcessing" / "droplets" / "0"
+    tables.mkdir(parents=True)
+    with h5py.File(tables / "droplets_0.h5", "w") as h:
+        h["diameter"] = np.zeros(1000)
+    data = (tables / "droplets_0.h5").read_bytes()
+    (tables / "droplets_0.h5").write_bytes(data[:len(data) // 2])
+    probe_header = "# Probe 0 (0 0 0)\n#           Probe                 0\n#            Time\n"
+    for name, rows in (("onecol", "0\n1e-05\n"), ("probecut", "0 1\n1e-05 2\n2e-05\n")):
+        (root / name / "postProcessing" / "probes" / "0").mkdir(parents=True)
+        (root / name / "postProcessing" / "probes" / "0" / "p").write_text(probe_header + rows)
+    d["droptrunc"], d["onecol"], d["probecut"] = root / "droptrunc", root / "onecol", root / "probecut"
+    d["droptrunc"] = _case(root / "droptrunc", (0.0,))              # a droplet table cut short
+    f = write_droplet_table(d["droptrunc"] / "postProcessing" / "droplets" / "0" / "droplets_0.h5", 0.0, 0, [[1, 2]])
+    f.write_bytes(f.read_bytes()[:1500])
+    d["intactcut"] = root / "intactcut"                            # good probes, droplets.dat cut in a row
+    (d["intactcut"] / "postProcessing" / "probes" / "0").mkdir(parents=True)
+    (d["intactcut"] / "postProcessing" / "probes" / "0" / "p").write_text(
+        probe_header + "".join(f"{k * 1e-5:g} {k % 3}\n" for k in range(10)))
+    (d["intactcut"] / "postProcessing" / "droplets" / "0").mkdir(parents=True)
+    (d["intactcut"] / "postProcessing" / "droplets" / "0" / "droplets.dat").write_text(
+        "# Time\ttimeIndex\tnDroplets\tnDismissed\tdismissedParticles\tvolume\tintactLength\n0 0 1 0 0 1 0.1\n1e-05 1 1\n")
     d["file"] = root / "afile"
     d["file"].write_text("not a directory\n")
     return d
@@ -285,6 +306,16 @@ FAULTS = {
     "outlet-density": ("outletReflection", "run --dir {root}/outlet --density thick", ["--density", "thick"]),
     "stability-variant": ("stability", "--list --variants nosuch", ["nosuch", "reference"]),
     "stability-n": ("stability", "--list --n many", ["--n", "many"]),
+    # report (sphReport): the case, its figures, its tables, its log
+    "report-missing": ("report", "-case {missing}", ["{missing}", "no such case"]),
+    "report-empty": ("report", "-case {empty}", ["{empty}", "nothing to report"]),
+    "report-unfinished": ("report", "-case {unfinished}", ["{unfinished}/log.sphFoam", "Run summary"]),
+    "report-notpng": ("report", "-case {badfig}", ["{badfig}/postProcessing/sphSpectrum/spectrum.png", "not a PNG"]),
+    "report-cutpng": ("report", "-case {cutfig}", ["{cutfig}/postProcessing/sphSpectrum/spectrum.png", "damaged"]),
+    "report-csv": ("report", "-case {badtable}", ["{badtable}/postProcessing/sphSpectrum/peaks.csv", "row 3"]),
+    "report-time": ("report", "-case {good} -time soon", ["-time", "soon"]),
+    "report-window": ("report", "-case {dropfig} -time 5:6", ["{dropfig}/postProcessing/droplets/0/droplets.dat",
+                                                              "no labelled steps selected"]),
     # surface (sphSurface), convert (sphConvert)
     "surface-missing": ("surface", "-case {missing}", ["{missing}", "no such case"]),
     "surface-empty": ("surface", "-case {empty}", ["{empty}", "no particle files"]),

@@ -8,7 +8,7 @@ import numpy as np
 
 from .cli import InputError
 
-__all__ = ["read_table", "write_table"]
+__all__ = ["read_table", "write_table", "columns"]
 
 
 def read_table(path, required=(), blank=None) -> dict:
@@ -67,6 +67,6 @@ def write_table(path, columns: dict, comments=()) -> Path:
 
 
 def columns(header, rows) -> dict:
-    """``{name: column}`` of a row-wise table (``rows``: one sequence of numbers per row), for write_table."""
+    """``{name: column}`` of rows (tuples in the order of header), for write_table."""
     data = np.asarray(rows, dtype=float).reshape(-1, len(header))
     return {name: data[:, k] for k, name in enumerate(header)}
