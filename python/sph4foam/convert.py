@@ -66,7 +66,7 @@ def particle_mesh(path):
 
 def droplet_mesh(path):
     """A droplet table as a meshio point cloud: one point per droplet at its centre."""
-    t = read_droplet_table(path)
+    t = read_droplet_table(path, ids=False)
     return _cloud(t.centre, {"row": np.arange(len(t), dtype=np.int64), "nParticles": t.n_particles,
                              "volume": t.volume, "diameter": t.diameter, "velocity": t.velocity,
                              "sphericity": t.sphericity, "touches": t.touches})
@@ -130,7 +130,7 @@ def _droplet_jobs(case: Path, name: str, args) -> list:
     if not files:
         raise InputError("no droplet tables (<startTime>/droplets_<timeIndex>.h5)", root,
                          f"run sphFoam with a droplets function object named {name}")
-    tables = sorted(((read_droplet_table(f).time, f) for f in files), key=lambda e: e[0])
+    tables = sorted(((read_droplet_table(f, ids=False).time, f) for f in files), key=lambda e: e[0])
     chosen = cli.select_times(tables, args, "droplet tables", root)
     return [(t, f, Path(name) / f.parent.name / f.stem, droplet_mesh) for t, f in chosen]
 

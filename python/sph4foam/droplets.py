@@ -76,8 +76,10 @@ def droplet_key(ids) -> str:
     return hashlib.md5(np.sort(np.asarray(ids, dtype=np.int64)).astype("<i8").tobytes()).hexdigest()
 
 
-def read_droplet_table(path) -> DropletTable:
-    """One droplets_<timeIndex>.h5 file."""
+def read_droplet_table(path, *, ids: bool = True) -> DropletTable:
+    """One droplets_<timeIndex>.h5 file; ``ids=False`` leaves the particle ids (the bulk of the
+    file: 8 bytes per labelled particle) on disk and gives an empty ``ids`` array, for readers
+    that keep many frames in memory and need only the per-droplet rows."""
     import h5py
 
     path = Path(path)
@@ -101,7 +103,7 @@ def read_droplet_table(path) -> DropletTable:
                 n_particles=f["nParticles"][()], volume=f["volume"][()], diameter=f["diameter"][()],
                 centre=f["centre"][()].reshape(-1, 3), velocity=f["velocity"][()].reshape(-1, 3),
                 sphericity=f["sphericity"][()], touches=f["touches"][()].astype(bool),
-                offsets=f["offsets"][()], ids=f["ids"][()],
+                offsets=f["offsets"][()], ids=f["ids"][()] if ids else np.zeros(0, np.int64),
                 n_dismissed=int(one("nDismissed")), dismissed_particles=int(one("dismissedParticles")),
                 intact_length=float(one("intactLength")), phase=one("phase").decode(),
                 connection_distance=float(one("connectionDistance")), min_particles=int(one("minParticles")),

@@ -133,7 +133,7 @@ def main(argv=None) -> int:
                              len(gaps) > 1 else ""), a.case / "postProcessing" / name,
                              "relabel the missing steps (sphFoam -postProcess) or pass -allowGaps")
     tree = build_tree([f for _, _, f in chosen], a.partial)
-    dim = read_droplet_table(chosen[0][2]).dimension
+    dim = read_droplet_table(chosen[0][2], ids=False).dimension
     axis = parse_vector(a.axis, "-axis") if a.axis else np.array([0.0, 0, 1] if dim == 3 else [1.0, 0, 0])
     if not np.linalg.norm(axis):
         raise InputError("-axis is the zero vector", None, "give the spray axis, e.g. -axis '(0 0 1)'")

@@ -77,7 +77,7 @@ def read_frames(case: Path, name: str) -> list[tuple[float, DropletTable]]:
         start = float(d.name)
         frames = [f for f in frames if f[0] < start - 1e-12 * max(1.0, abs(start))]
         for p in cli.progress(files, f"reading {d.relative_to(case)}", len(files)):
-            t = read_droplet_table(p)
+            t = read_droplet_table(p, ids=False)   # the rows only: many frames stay in memory
             frames.append((t.time, t))
     return frames
 

@@ -268,3 +268,13 @@ def test_slice_statistics(ranks):
         d = table.diameter[inside]
         assert smd == pytest.approx((d**3).sum()/(d**2).sum() if len(d) else 0, rel=1e-9)
         assert ux == uy == uz == 0
+
+
+def test_table_without_ids(tmp_path):
+    """read_droplet_table(ids=False): the same rows, the particle ids left on disk."""
+    from sph4foam.droplets import write_droplet_table
+    path = write_droplet_table(tmp_path / "droplets_3.h5", 0.5, 3, [[4, 2, 9], [1, 7]], dimension=2)
+    full, rows = read_droplet_table(path), read_droplet_table(path, ids=False)
+    assert len(full.ids) == 5 and len(rows.ids) == 0
+    assert list(rows.key) == list(full.key) and list(rows.offsets) == list(full.offsets)
+    assert np.array_equal(rows.volume, full.volume) and rows.time == full.time == 0.5
