@@ -12,7 +12,7 @@ The axial profile divides by the slab pi rMax^2 dz (2D: 2 rMax dz), the radial o
 crown pi (r2^2 - r1^2) (zMax - zMin) (2D: 2 dr (zMax - zMin)).
 
     sphBreakupActivity [-case DIR] [-time RANGES] [-kind breakup|coalescence|all] [-nr 20] [-nz 20]
-                       [-rMax R] [-zMin Z] [-zMax Z] [-axis '(0 0 1)'] [-origin '(0 0 0)'] [-outputDir DIR]
+                       [-rMax R] [-zMin Z] [-zMax Z] [-axis '(0 0 1)'] [-origin '(0 0 0)'] [-out DIR]
 
 Output under postProcessing/breakupActivity/: activity.vtr (the map as a VTK rectilinear grid,
 x = r, y = z, cell data N_phi and count), activity_rz.csv, axial.csv, radial.csv, activity.png.
@@ -20,6 +20,7 @@ x = r, y = z, cell data N_phi and count), activity_rz.csv, axial.csv, radial.csv
 
 from __future__ import annotations
 
+import argparse
 import re
 import sys
 from dataclasses import dataclass
@@ -32,7 +33,6 @@ from .common.cli import InputError
 from .common.plotting import pyplot
 from .common.tables import read_table, write_table
 from .fragmentationLinks import KINDS
-from .fragmentationTree import parse_vector
 
 __all__ = ["Grid", "activity", "read_events", "main"]
 
@@ -78,7 +78,11 @@ def read_events(path: Path) -> tuple[dict, dict]:
                          "give the events.csv that sphFragmentationTree wrote")
     meta["span"] = (float(m.group(1)), float(m.group(2)))
     meta["dimension"] = int(m.group(3))
-    meta["axis"], meta["origin"] = parse_vector(a.group(1), "axis"), parse_vector(a.group(2), "origin")
+    try:
+        meta["axis"], meta["origin"] = (np.array(cli.vector(g)) for g in a.groups())
+    except argparse.ArgumentTypeError as e:
+        raise InputError(f"the axis/origin comment is not two vectors ({e})", path,
+                         "give the events.csv that sphFragmentationTree wrote") from None
     return ev, meta
 
 
@@ -101,17 +105,17 @@ def main(argv=None) -> int:
     ap.add_argument("-rMax", "--rMax", type=float, default=None, help="outer radius (default: the farthest event)")
     ap.add_argument("-zMin", "--zMin", type=float, default=None, help="default: the lowest event")
     ap.add_argument("-zMax", "--zMax", type=float, default=None, help="default: the highest event")
-    ap.add_argument("-axis", "--axis", default=None, help="the spray axis (default: the tree's)")
-    ap.add_argument("-origin", "--origin", default=None, help="a point of the axis (default: the tree's)")
-    ap.add_argument("-outputDir", "--outputDir", type=Path, default=None,
+    ap.add_argument("-axis", "--axis", type=cli.vector, default=None, help="the spray axis (default: the tree's)")
+    ap.add_argument("-origin", "--origin", type=cli.vector, default=None, help="a point of the axis (default: the tree's)")
+    ap.add_argument("-out", "--out", type=Path, default=None,
                     help="default CASE/postProcessing/breakupActivity")
     a = ap.parse_args(argv)
     if a.nr < 1 or a.nz < 1:
         raise InputError(f"-nr {a.nr} -nz {a.nz}: cells must be at least 1", None, "give e.g. -nr 20 -nz 20")
     path = a.events or a.case / "postProcessing" / "fragmentationTree" / "events.csv"
     ev, meta = read_events(path)
-    axis = parse_vector(a.axis, "-axis") if a.axis else meta["axis"]
-    origin = parse_vector(a.origin, "-origin") if a.origin else meta["origin"]
+    axis = np.asarray(a.axis, dtype=float) if a.axis else meta["axis"]
+    origin = np.asarray(a.origin, dtype=float) if a.origin else meta["origin"]
     if not np.linalg.norm(axis):
         raise InputError("-axis is the zero vector", None, "give the spray axis, e.g. -axis '(0 0 1)'")
     axis = axis / np.linalg.norm(axis)
@@ -134,7 +138,7 @@ def main(argv=None) -> int:
                        a.zMax if a.zMax is not None else (z.max() if len(z) else 0.0), a.nz, "-zMin/-zMax"),
                 planar=meta["dimension"] == 2)
     act = activity(r, z, grid, t1 - t0)
-    out = a.outputDir or a.case / "postProcessing" / "breakupActivity"
+    out = a.out or a.case / "postProcessing" / "breakupActivity"
     volume = "2 dr dz per unit depth" if grid.planar else "crown pi (r2^2 - r1^2) dz"
     _write(out, grid, act, [f"sphBreakupActivity of {path.resolve()}: {a.kind} events per volume and time",
                             f"timeSpan {t0!r} {t1!r}; volume: {volume}"])

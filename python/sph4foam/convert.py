@@ -1,7 +1,7 @@
 """sphConvert: particle files, droplet tables and surfaces to the formats other tools read (meshio).
 
     sphConvert [-case DIR] [-time RANGES | -latestTime] [-format vtu[,xdmf,...]]
-               [-particles] [-droplets [NAME]] [-surface [NAME]] [-output DIR]
+               [-particles] [-droplets [NAME]] [-surface [NAME]] [-out DIR]
 
 meshio reads neither the particle files (VTKHDF) nor the surfaces (.vtp); this writes them,
 and the droplet tables, in meshio's formats (each tested by reading it back with meshio):
@@ -12,7 +12,7 @@ and the droplet tables, in meshio's formats (each tested by reading it back with
 Particles keep every array of the file; droplets become points at their centres with
 nParticles, volume, diameter, velocity, sphericity, touches and row (their row in the
 table); surfaces keep the arrays on their vertices. PLY stores scalars only: a vector U is
-written as U_0, U_1, U_2. Nothing selected: -particles. Written under -output (default
+written as U_0, U_1, U_2. Nothing selected: -particles. Written under -out (default
 <case>/postProcessing/sphConvert):
 
     <time>/particles.<ext>
@@ -158,7 +158,7 @@ def main(argv=None) -> int:
                     help="the tables of the droplets function object NAME (default droplets)")
     ap.add_argument("-surface", "--surface", nargs="?", const="surface", default=None, metavar="NAME",
                     help="the surfaces of sphSurface -name NAME (default surface)")
-    ap.add_argument("-output", "--output", type=Path, default=None,
+    ap.add_argument("-out", "--out", type=Path, default=None,
                     help="output directory (default <case>/postProcessing/sphConvert)")
     a = ap.parse_args(argv)
     fmts = _formats(a.format)
@@ -180,7 +180,7 @@ def main(argv=None) -> int:
         jobs += _droplet_jobs(a.case, a.droplets, a)
     if a.surface is not None:
         jobs += _surface_jobs(a.case, a.surface, a)
-    out = a.output if a.output is not None else a.case / "postProcessing" / "sphConvert"
+    out = a.out if a.out is not None else a.case / "postProcessing" / "sphConvert"
     n = 0
     for t, src, stem, reader in cli.progress(jobs, "sphConvert", total=len(jobs)):
         mesh = reader(src)

@@ -9,7 +9,7 @@ frames. Partial events (particles of the mothers in no child: dismissed or out o
 are counted, and so are droplets that vanish whole. Two tables are held at a time.
 
     sphFragmentationTree [-case DIR] [-name drops] [-time RANGES | -latestTime] [-axis '(0 0 1)']
-                         [-origin '(0 0 0)'] [-bins 20] [-partial 0] [-allowGaps] [-outputDir DIR]
+                         [-origin '(0 0 0)'] [-bins 20] [-partial 0] [-allowGaps] [-out DIR]
 
 Output under postProcessing/fragmentationTree/ (fragmentationOutput.py; docs/analysis.md), and
 one summary line: frames, droplets, breakup events, coalescence events, partial events.
@@ -28,7 +28,7 @@ from .droplets import droplet_tables, read_droplet_series, read_droplet_table
 from .fragmentationLinks import TreeBuilder
 from .fragmentationOutput import write_tree
 
-__all__ = ["find_tables", "check_gaps", "build_tree", "summary", "parse_vector", "main"]
+__all__ = ["find_tables", "check_gaps", "build_tree", "summary", "main"]
 
 
 def find_tables(case: Path, name: str | None) -> tuple[str, list[tuple[int, Path]]]:
@@ -92,16 +92,6 @@ def summary(tree: TreeBuilder) -> str:
             f"({kinds[2]} mixed events, {tree.counts['vanished']} droplets vanished, {tree.counts['born']} born)")
 
 
-def parse_vector(text: str, option: str) -> np.ndarray:
-    try:
-        v = np.array([float(x) for x in text.replace("(", " ").replace(")", " ").split()])
-    except ValueError:
-        v = np.zeros(0)
-    if v.shape != (3,):
-        raise InputError(f"{option} {text!r} is not a vector of 3 numbers", None, f"give e.g. {option} '(0 0 1)'")
-    return v
-
-
 @cli.guard
 def main(argv=None) -> int:
     ap = cli.parser("sph4foam.fragmentationTree", __doc__)
@@ -109,20 +99,20 @@ def main(argv=None) -> int:
     cli.add_time_options(ap)
     ap.add_argument("-name", "--name", default=None,
                     help="the droplets function object (default: the only one with droplet tables)")
-    ap.add_argument("-axis", "--axis", default=None,
+    ap.add_argument("-axis", "--axis", type=cli.vector, default=None,
                     help="the spray axis, for z = (x - origin).axis (default (0 0 1); 2D: (1 0 0))")
-    ap.add_argument("-origin", "--origin", default="(0 0 0)", help="the origin of z (default (0 0 0))")
+    ap.add_argument("-origin", "--origin", type=cli.vector, default=(0.0, 0.0, 0.0), help="the origin of z (default (0 0 0))")
     ap.add_argument("-bins", "--bins", type=int, default=20, help="bins of the intensity spectrum (default 20)")
     ap.add_argument("-partial", "--partial", type=float, default=0.0,
                     help="an event is partial when more than this fraction of its mothers' mass is lost (default 0)")
     ap.add_argument("-allowGaps", "--allowGaps", action="store_true",
                     help="link across gaps in the labelled steps instead of stopping")
-    ap.add_argument("-outputDir", "--outputDir", type=Path, default=None,
+    ap.add_argument("-out", "--out", type=Path, default=None,
                     help="default CASE/postProcessing/fragmentationTree")
     a = ap.parse_args(argv)
     if a.bins < 1:
         raise InputError(f"-bins {a.bins}: not a positive number", None, "give e.g. -bins 20")
-    origin = parse_vector(a.origin, "-origin")
+    origin = np.asarray(a.origin, dtype=float)
     name, tables = find_tables(a.case, a.name)
     timed = [(_table_time(f), i, f) for i, f in tables]
     chosen = cli.select_times(timed, a, "labelled steps", a.case / "postProcessing" / name)
@@ -134,7 +124,7 @@ def main(argv=None) -> int:
                              "relabel the missing steps (sphFoam -postProcess) or pass -allowGaps")
     tree = build_tree([f for _, _, f in chosen], a.partial)
     dim = read_droplet_table(chosen[0][2], ids=False).dimension
-    axis = parse_vector(a.axis, "-axis") if a.axis else np.array([0.0, 0, 1] if dim == 3 else [1.0, 0, 0])
+    axis = np.asarray(a.axis, dtype=float) if a.axis else np.array([0.0, 0, 1] if dim == 3 else [1.0, 0, 0])
     if not np.linalg.norm(axis):
         raise InputError("-axis is the zero vector", None, "give the spray axis, e.g. -axis '(0 0 1)'")
     axis = axis / np.linalg.norm(axis)
@@ -142,7 +132,7 @@ def main(argv=None) -> int:
     comments = [f"sphFragmentationTree of {a.case.resolve()} (function object {name})",
                 f"frames {len(tree.frames)} timeSpan {t0!r} {t1!r} dimension {dim}",
                 f"axis {' '.join(repr(float(v)) for v in axis)} origin {' '.join(repr(float(v)) for v in origin)}"]
-    out = a.outputDir or a.case / "postProcessing" / "fragmentationTree"
+    out = a.out or a.case / "postProcessing" / "fragmentationTree"
     write_tree(out, tree, axis, origin, a.bins, comments)
     print(f"wrote {out}: events.csv, links.csv, droplets.csv, breakups.csv, spectrum.csv, "
           "events.vtp, links.vtp, links_zt.vtp, events.pvd, spectrum.png, tree_zt.png")

@@ -4,7 +4,7 @@ slices (paper section 2.4; FORMULATION.md section 5).
 ::
 
     sphSprayStatistics [-case DIR] [-time RANGES | -latestTime] [-droplets droplets]
-                       [-origin X Y Z] [-axis X Y Z] [-edges s0,s1,... | -nSlices 4 [-range S0 S1]]
+                       [-origin '(x y z)'] [-axis '(x y z)'] [-edges s0,s1,... | -nSlices 4 [-range S0 S1]]
                        [-bins 20] [-nr 10] [-rMax R] [-nz 20] [-out DIR]
 
 Droplets by their centre c, over the selected labelled steps (frames) pooled: the axial
@@ -239,9 +239,9 @@ def main(argv=None) -> int:
     cli.add_case_options(ap)
     cli.add_time_options(ap)
     ap.add_argument("-droplets", default="droplets", help="name of the droplets function object (default droplets)")
-    ap.add_argument("-origin", nargs=3, type=float, default=(0.0, 0.0, 0.0), metavar=("X", "Y", "Z"),
+    ap.add_argument("-origin", type=cli.vector, default=(0.0, 0.0, 0.0), metavar="'(X Y Z)'",
                     help="a point of the axis (default 0 0 0)")
-    ap.add_argument("-axis", nargs=3, type=float, default=(0.0, 0.0, 1.0), metavar=("X", "Y", "Z"),
+    ap.add_argument("-axis", type=cli.vector, default=(0.0, 0.0, 1.0), metavar="'(X Y Z)'",
                     help="the spray axis (default 0 0 1; a 2D case: in the xy-plane)")
     ap.add_argument("-edges", default=None, help="slice edges along the axis, e.g. 0,0.01,0.025")
     ap.add_argument("-nSlices", type=int, default=4, help="equal slices over -range (default 4)")
@@ -259,7 +259,7 @@ def main(argv=None) -> int:
         if getattr(a, opt) < 1:
             raise InputError(f"-{opt} {getattr(a, opt)} must be at least 1", None, "see -h")
     if np.linalg.norm(a.axis) == 0:
-        raise InputError("-axis 0 0 0 has no direction", None, "give e.g. -axis 0 0 1")
+        raise InputError("-axis 0 0 0 has no direction", None, "give e.g. -axis '(0 0 1)'")
     if a.rMax is not None and a.rMax <= 0:
         raise InputError(f"-rMax {a.rMax} must be positive", None, "see -h")
     if not a.case.is_dir():

@@ -54,7 +54,7 @@ def _tree(case: Path, out: Path, t1: float) -> tuple[list[float], str, float]:
     figures, line = p.stdout.strip().splitlines()[-2:]
     t = time.perf_counter()
     cmd = subprocess.run([sys.executable, "-m", "sph4foam.fragmentationTree", "-case", str(case), "-time",
-                          f":{t1!r}", "-outputDir", str(out)], capture_output=True, text=True, cwd=ROOT / "python")
+                          f":{t1!r}", "-out", str(out)], capture_output=True, text=True, cwd=ROOT / "python")
     if cmd.returncode:
         sys.exit(cmd.stderr)
     return [float(x) for x in figures.split()], line, time.perf_counter() - t

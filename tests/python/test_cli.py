@@ -41,3 +41,14 @@ def test_case_default_and_bad_time():
 
 def test_progress_passes_items_through():
     assert list(cli.progress(iter([1, 2, 3]), "x")) == [1, 2, 3]
+
+
+@pytest.mark.parametrize("text, v", [("(0 0 1)", (0.0, 0.0, 1.0)), ("1,0,0", (1.0, 0.0, 0.0)), (" ( 1 2.5 -3 ) ", (1.0, 2.5, -3.0))])
+def test_vector_option(text, v):
+    assert cli.vector(text) == v
+
+
+@pytest.mark.parametrize("text", ["(0 0)", "1,0", "(a b c)", ""])
+def test_bad_vector_option(text):
+    with pytest.raises(Exception, match="3 numbers"):
+        cli.vector(text)

@@ -52,7 +52,7 @@ def _same(read, expected: dict, fmt: str):
 
 @pytest.mark.parametrize("fmt", CLOUD_FORMATS)
 def test_particles(case, fmt, tmp_path):
-    assert main(["-case", str(case), "-format", fmt, "-output", str(tmp_path)]) == 0
+    assert main(["-case", str(case), "-format", fmt, "-out", str(tmp_path)]) == 0
     for t in ("0", "0.05"):
         src = read_particles(case / t / "particles.hdf")
         m = meshio.read(tmp_path / t / f"particles{EXTENSIONS[fmt]}", file_format=fmt)
@@ -63,7 +63,7 @@ def test_particles(case, fmt, tmp_path):
 
 @pytest.mark.parametrize("fmt", CLOUD_FORMATS)
 def test_droplets(case, fmt, tmp_path):
-    assert main(["-case", str(case), "-droplets", "-latestTime", "-format", fmt, "-output", str(tmp_path)]) == 0
+    assert main(["-case", str(case), "-droplets", "-latestTime", "-format", fmt, "-out", str(tmp_path)]) == 0
     src = read_droplet_table(case / "postProcessing" / "droplets" / "0" / "droplets_10.h5")
     m = meshio.read(tmp_path / "droplets" / "0" / f"droplets_10{EXTENSIONS[fmt]}", file_format=fmt)
     np.testing.assert_allclose(m.points, src.centre, rtol=1e-12 if fmt in ASCII else 0, atol=0)
@@ -77,7 +77,7 @@ def test_droplets(case, fmt, tmp_path):
 def test_surfaces(case, fmt, tmp_path):
     import pyvista as pv
 
-    assert main(["-case", str(case), "-surface", "-time", "0.05", "-format", fmt, "-output", str(tmp_path)]) == 0
+    assert main(["-case", str(case), "-surface", "-time", "0.05", "-format", fmt, "-out", str(tmp_path)]) == 0
     src = pv.read(case / "postProcessing" / "surface" / "0.05" / "water.vtp")
     m = meshio.read(tmp_path / "surface" / "0.05" / f"water{EXTENSIONS[fmt]}", file_format=fmt)
     tri = [c.data for c in m.cells if c.type == "triangle"]
@@ -93,8 +93,8 @@ def test_surfaces(case, fmt, tmp_path):
 
 def test_format_checks(case, tmp_path, capsys):
     """A surface-only format for particles, an unknown format: the error line, exit 2, nothing written."""
-    assert main(["-case", str(case), "-format", "stl", "-output", str(tmp_path / "a")]) == 2
-    assert main(["-case", str(case), "-format", "vtu,nosuch", "-output", str(tmp_path / "b")]) == 2
+    assert main(["-case", str(case), "-format", "stl", "-out", str(tmp_path / "a")]) == 2
+    assert main(["-case", str(case), "-format", "vtu,nosuch", "-out", str(tmp_path / "b")]) == 2
     err = capsys.readouterr().err
     assert "error: -format stl holds surfaces only" in err and "'vtu,nosuch': nosuch" in err
     assert not any(tmp_path.iterdir())

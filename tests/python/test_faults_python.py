@@ -290,7 +290,7 @@ FAULTS = {
                     ["{flowok}/postProcessing/massFlow", "no droplet tables"]),
     "spray-trunc": ("sprayStatistics", "-case {droptrunc}",
                     ["{droptrunc}/postProcessing/droplets/0/droplets_0.h5", "truncated"]),
-    "spray-axis": ("sprayStatistics", "-case {droptrunc} -axis 0 0 0", ["-axis 0 0 0", "direction"]),
+    "spray-axis": ("sprayStatistics", "-case {droptrunc} -axis 0,0,0", ["-axis 0 0 0", "direction"]),
     "spray-missing": ("sprayStatistics", "-case {missing}", ["{missing}", "no such case"]),
     "spectrum-no-probes": ("spectrum", "-case {empty}", ["{empty}/postProcessing/probes", "function object"]),
     "spectrum-one-column": ("spectrum", "-case {onecol}", ["{onecol}/postProcessing/probes/0/p", "one column"]),

@@ -199,7 +199,7 @@ def test_random_history(tmp_path, inflow, leave):
 
 def test_time_selection(known, tmp_path):
     case, _, _ = known
-    rc, out = _main("-case", case, "-time", "0.1:0.3", "-outputDir", tmp_path / "o")
+    rc, out = _main("-case", case, "-time", "0.1:0.3", "-out", tmp_path / "o")
     assert rc == 0 and "3 frames, 6 droplets, 1 breakup events, 1 coalescence events" in out, out
 
 

@@ -111,8 +111,8 @@ BLOBS = (circle("a", 0.03, 0.05, 0.012) + circle("b", 0.08, 0.1, 0.02) + circle(
 def test_against_slice_statistics(tmp_path):
     case = droplet_case(tmp_path / "c", BLOBS, drops() + SLICES)
     run("sphFoam", case, "-postProcess")
-    res = expect_ok(run_python("sprayStatistics", "-case", str(case), "-droplets", "drops", "-axis", "1", "0", "0",
-                               "-origin", "0", "0.075", "0", "-nSlices", "6", "-range", "0", "0.3", "-nr", "4",
+    res = expect_ok(run_python("sprayStatistics", "-case", str(case), "-droplets", "drops", "-axis", "(1 0 0)",
+                               "-origin", "(0 0.075 0)", "-nSlices", "6", "-range", "0", "0.3", "-nr", "4",
                                "-latestTime"))
     assert "7 droplets" in res.out, res.tail()
     out = case / "postProcessing" / "sphSprayStatistics"
@@ -140,6 +140,6 @@ def test_against_slice_statistics(tmp_path):
     # a restart at t = 0 after a run from t = -1: its table replaces the earlier run's at t >= 0
     for start in ("-1", "0"):
         shutil.copytree(case / "postProcessing" / "drops" / "0", case / "postProcessing" / "restarted" / start)
-    res = expect_ok(run_python("sprayStatistics", "-case", str(case), "-droplets", "restarted", "-axis", "1", "0", "0",
+    res = expect_ok(run_python("sprayStatistics", "-case", str(case), "-droplets", "restarted", "-axis", "(1 0 0)",
                                "-out", str(tmp_path / "restarted")))
     assert "1 labelled steps t = 0 to 0, 7 droplets" in res.out, res.tail()

@@ -27,7 +27,7 @@ import sys
 from pathlib import Path
 
 __all__ = ["InputError", "ArgumentParser", "parser", "guard", "labelled", "EXIT_INPUT",
-           "add_case_options", "add_time_options", "parse_time_ranges", "time_selected", "select_times",
+           "add_case_options", "add_time_options", "vector", "parse_time_ranges", "time_selected", "select_times",
            "progress"]
 
 EXIT_INPUT = 2  # bad input or usage (argparse's own code); 1 stays "the check failed"
@@ -100,6 +100,17 @@ def guard(main):
 def add_case_options(ap: argparse.ArgumentParser) -> None:
     """``-case DIR`` (default the current directory), as OpenFOAM's utilities take it."""
     ap.add_argument("-case", "--case", type=Path, default=Path("."), help="the case directory (default .)")
+
+
+def vector(text: str) -> tuple[float, float, float]:
+    """argparse type of a vector option: ``'(x y z)'`` as OpenFOAM writes vectors, or ``x,y,z``."""
+    try:
+        v = tuple(float(x) for x in text.replace("(", " ").replace(")", " ").replace(",", " ").split())
+    except ValueError:
+        v = ()
+    if len(v) != 3:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a vector of 3 numbers: give e.g. '(0 0 1)' or 0,0,1")
+    return v
 
 
 def add_time_options(ap: argparse.ArgumentParser) -> None:
