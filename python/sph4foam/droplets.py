@@ -10,6 +10,8 @@ n droplets in rows sorted by their smallest particle id::
     centre, velocity           (n, 3) mass-weighted
     sphericity                 (n) volume fraction inside the equivalent sphere (circle) at the centre
     touches                    (n) uint8, 1: touches the intactLength patch or region
+    wrapsPeriod                (n) uint8, bits 1 x, 2 y, 4 z: wraps that periodic direction (no
+                               unique centre along it); absent in older tables (read as 0)
     offsets (n + 1), ids       CSR: droplet k's ids are ids[offsets[k]:offsets[k+1]]
     nDismissed, dismissedParticles, intactLength, phase, connectionDistance (in dx),
     minParticles, dimension, dx [1]
@@ -59,6 +61,11 @@ class DropletTable:
     min_particles: int
     dimension: int
     dx: float
+    wraps_period: np.ndarray | None = None   # (n,) uint8 bit mask; zeros for tables without it
+
+    def __post_init__(self):
+        if self.wraps_period is None:
+            self.wraps_period = np.zeros(len(self.key), np.uint8)
 
     def __len__(self) -> int:
         return len(self.key)
@@ -107,7 +114,8 @@ def read_droplet_table(path, *, ids: bool = True) -> DropletTable:
                 n_dismissed=int(one("nDismissed")), dismissed_particles=int(one("dismissedParticles")),
                 intact_length=float(one("intactLength")), phase=one("phase").decode(),
                 connection_distance=float(one("connectionDistance")), min_particles=int(one("minParticles")),
-                dimension=int(one("dimension")), dx=float(one("dx")))
+                dimension=int(one("dimension")), dx=float(one("dx")),
+                wraps_period=f["wrapsPeriod"][()].astype(np.uint8) if "wrapsPeriod" in f else None)
         except (OSError, KeyError) as e:   # a dataset missing or damaged inside (truncated while written?)
             raise InputError(f"not a droplet table, or a truncated one ({type(e).__name__}: {e})", path,
                              "give a droplets_<timeIndex>.h5 written by the droplets function object") from None
@@ -135,7 +143,8 @@ def write_droplet_table(path, time: float, time_index: int, droplets, *, volume=
     diam = (4*vol/np.pi)**0.5 if dimension == 2 else (6*vol/np.pi)**(1/3)
     cols = {"nParticles": count, "volume": vol, "diameter": diam, "centre": per(centre, 0.0, (3,)),
             "velocity": per(velocity, 0.0, (3,)), "sphericity": per(sphericity, 1.0),
-            "touches": np.zeros(n, np.uint8) if touches is None else np.asarray(touches, dtype=np.uint8)}
+            "touches": np.zeros(n, np.uint8) if touches is None else np.asarray(touches, dtype=np.uint8),
+            "wrapsPeriod": np.zeros(n, np.uint8)}
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp")   # written aside, then renamed: as the function object does

@@ -1,6 +1,7 @@
 // clusterLabelling (src/sph/functionObjects/clusterLabelling.H): the components and the
 // near-flags against a brute-force O(n^2) reference, in 2D and 3D, and the partition
-// independent of the order of the points.
+// independent of the order of the points; with periodic directions against a brute
+// force over the 27 images (down to two cells across a period).
 #include "clusterLabelling.H"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <map>
 #include <random>
+#include <tuple>
 
 using namespace sph;
 
@@ -28,8 +30,29 @@ bool close(const Vec3& a, const Vec3& b, double d, int dim)
     return (a.x - b.x)*(a.x - b.x) + (a.y - b.y)*(a.y - b.y) + dz*dz <= d*d;
 }
 
+//- Close through any image: b shifted by -L, 0, +L along each periodic direction
+bool closePeriodic(const Vec3& a, const Vec3& b, double d, int dim, const periodicBox& box)
+{
+    for (int i = -1; i <= 1; ++i)
+        for (int j = -1; j <= 1; ++j)
+            for (int k = -1; k <= 1; ++k)
+            {
+                const int o[3] = {i, j, k};
+                Vec3 s = b;
+                bool skip = false;
+                for (int c = 0; c < 3; ++c)
+                {
+                    if (o[c] && !box.periodic[c]) skip = true;
+                    s[c] += o[c]*box.length[c];
+                }
+                if (!skip && close(a, s, d, dim)) return true;
+            }
+    return false;
+}
+
 //- Brute force: the smallest index of each point's component
-std::vector<std::size_t> reference(const std::vector<Vec3>& p, double d, int dim)
+std::vector<std::size_t> reference(const std::vector<Vec3>& p, double d, int dim,
+                                   const periodicBox* box = nullptr)
 {
     std::vector<std::size_t> lab(p.size());
     for (std::size_t i = 0; i < p.size(); ++i) lab[i] = i;
@@ -38,7 +61,8 @@ std::vector<std::size_t> reference(const std::vector<Vec3>& p, double d, int dim
         changed = false;
         for (std::size_t i = 0; i < p.size(); ++i)
             for (std::size_t j = 0; j < p.size(); ++j)
-                if (close(p[i], p[j], d, dim) && lab[j] < lab[i]) { lab[i] = lab[j]; changed = true; }
+                if (lab[j] < lab[i] && (box ? closePeriodic(p[i], p[j], d, dim, *box) : close(p[i], p[j], d, dim)))
+                { lab[i] = lab[j]; changed = true; }
     }
     return lab;
 }
@@ -108,6 +132,59 @@ TEST_P(clusterLabelling, partitionIndependentOfOrder)
         const auto [it, inserted] = map.emplace(c1[perm[i]], c2[i]);
         EXPECT_EQ(it->second, c2[i]);
     }
+}
+
+//- Periodic in x and y (3D: not z) over the points' box [-1, 1): d from many cells
+//  across the period down to two (L/d = 2.2: the stencil's two sides are one cell)
+class periodicLabelling : public testing::TestWithParam<std::tuple<int, double>> {};
+
+TEST_P(periodicLabelling, componentsMatchBruteForce)
+{
+    const auto [dim, d] = GetParam();
+    std::mt19937_64 gen(30 + dim);
+    const std::size_t n = d > 0.5 ? 60 : (dim == 3 ? 1500 : 1200);
+    const std::vector<Vec3> p = randomPoints(n, dim, gen);
+    periodicBox box;
+    box.min = Vec3(-1, -1, -1);
+    box.length = Vec3(2, 2, 2);
+    box.periodic = {true, true, false};
+    std::uint32_t nComp = 0;
+    const auto comp = connectedComponents(pointBins(p, d, dim, box), p.size(), nComp);
+    const auto ref = reference(p, d, dim, &box);
+    std::map<std::size_t, std::uint32_t> map;
+    for (std::size_t i = 0; i < p.size(); ++i)
+    {
+        const auto [it, inserted] = map.emplace(ref[i], comp[i]);
+        EXPECT_EQ(it->second, comp[i]) << "point " << i;
+    }
+    EXPECT_EQ(map.size(), nComp);
+    // the periodic pairs matter: fewer components than without them
+    std::uint32_t nOpen = 0;
+    connectedComponents(pointBins(p, d, dim), p.size(), nOpen);
+    if (d < 0.5) EXPECT_LT(nComp, nOpen);
+    // nearAny by the minimum image too
+    const std::vector<Vec3> q = randomPoints(200, dim, gen);
+    const auto near = nearAny(q, pointBins(p, d, dim, box));
+    for (std::size_t i = 0; i < q.size(); ++i)
+    {
+        bool any = false;
+        for (const Vec3& x : p) any = any || closePeriodic(q[i], x, d, dim, box);
+        EXPECT_EQ(bool(near[i]), any) << "point " << i;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(dimsAndReach, periodicLabelling,
+                         testing::Values(std::make_tuple(2, 0.05), std::make_tuple(3, 0.18),
+                                         std::make_tuple(2, 0.9), std::make_tuple(3, 0.9)));
+
+TEST(clusterLabellingEdge, periodicReachOverHalfThePeriod)
+{
+    std::vector<Vec3> p{Vec3(0, 0, 0)};
+    periodicBox box;
+    box.length = Vec3(1, 1, 1);
+    box.periodic = {false, true, false};
+    EXPECT_ANY_THROW(pointBins(p, 0.51, 3, box));
+    EXPECT_NO_THROW(pointBins(p, 0.5, 3, box));
 }
 
 TEST(clusterLabellingEdge, emptyAndSingle)

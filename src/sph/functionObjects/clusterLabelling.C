@@ -18,8 +18,8 @@ std::uint64_t hashKey(std::int64_t key, int shift) { return (std::uint64_t(key)*
 
 } // namespace
 
-pointBins::pointBins(const std::vector<Vec3>& pts, scalar d, int dim)
-    : pts_(pts), d_(d), d2_(d*d), dim_(dim)
+pointBins::pointBins(const std::vector<Vec3>& pts, scalar d, int dim, const periodicBox& box)
+    : pts_(pts), d_(d), d2_(d*d), dim_(dim), box_(box), cell_(d, d, d)
 {
     const std::size_t n = pts.size();
     if (n >= std::numeric_limits<std::uint32_t>::max())
@@ -29,7 +29,24 @@ pointBins::pointBins(const std::vector<Vec3>& pts, scalar d, int dim)
     Vec3 hi(-inf, -inf, -inf);
     for (const Vec3& p : pts)
         for (int k = 0; k < 3; ++k) { lo_[k] = std::min(lo_[k], p[k]); hi[k] = std::max(hi[k], p[k]); }
-    if (dim_ == 2) { lo_.z = 0; hi.z = 0; }
+    if (dim_ == 2) { lo_.z = 0; hi.z = 0; box_.periodic[2] = false; }
+    // a periodic direction: whole cells over the period, keyed from the box's face
+    for (int k = 0; k < dim_; ++k)
+    {
+        if (!box_.periodic[k]) continue;
+        const scalar L = box_.length[k];
+        if (!(2*d_ <= L))
+            fatalError(msg() << "the connection distance " << d_ << " m exceeds half the periodic length " << L
+                       << " m in direction " << "xyz"[k] << ": a smaller connectionDistance", "clusterLabelling");
+        if (L/d_ >= scalar(keyRange - 2))
+            fatalError(msg() << "the periodic length " << L << " m in direction " << k << " is more than 2^21 "
+                       "connection distances (" << d_ << " m): a larger connectionDistance", "clusterLabelling");
+        nPeriod_[k] = std::int64_t(std::floor(L/d_));
+        cell_[k] = L/scalar(nPeriod_[k]);
+        lo_[k] = box_.min[k];
+        hi[k] = lo_[k];                 // no span check below: the keys wrap
+        periodic_ = true;
+    }
     for (int k = 0; k < 3 && n; ++k)
         if ((hi[k] - lo_[k])/d_ >= scalar(keyRange - 2))
             fatalError(msg() << "the points to label span " << hi[k] - lo_[k] << " m in direction " << k
@@ -68,9 +85,12 @@ pointBins::pointBins(const std::vector<Vec3>& pts, scalar d, int dim)
 
 std::int64_t pointBins::keyOf(const Vec3& p, int ox, int oy, int oz) const
 {
-    const std::int64_t ix = std::int64_t(std::floor((p.x - lo_.x)/d_)) + ox;
-    const std::int64_t iy = std::int64_t(std::floor((p.y - lo_.y)/d_)) + oy;
-    const std::int64_t iz = dim_ == 3 ? std::int64_t(std::floor((p.z - lo_.z)/d_)) + oz : 0;
+    std::int64_t i[3] = {std::int64_t(std::floor((p.x - lo_.x)/cell_.x)) + ox,
+                         std::int64_t(std::floor((p.y - lo_.y)/cell_.y)) + oy,
+                         dim_ == 3 ? std::int64_t(std::floor((p.z - lo_.z)/cell_.z)) + oz : 0};
+    for (int k = 0; k < 3; ++k)             // around the period (a point up to a period outside too)
+        if (nPeriod_[k]) i[k] = ((i[k] % nPeriod_[k]) + nPeriod_[k]) % nPeriod_[k];
+    const std::int64_t ix = i[0], iy = i[1], iz = i[2];
     // a cell outside the keyed range holds no point
     if (ix < 0 || iy < 0 || iz < 0 || ix >= keyRange || iy >= keyRange || iz >= keyRange) return -1;
     return ix | (iy << keyBits) | (iz << (2*keyBits));

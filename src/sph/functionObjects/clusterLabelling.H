@@ -12,6 +12,12 @@ Description
     points for a bounded number of points per cell (a liquid at spacing dx with
     d of a few dx).
 
+    Periodic directions (a periodicBox): the pairs are found by the minimum
+    image, |x_a - x_b - n L| <= d for the closest n; the cells along such a
+    direction tile the period (L/floor(L/d) >= d wide) and the stencil wraps
+    around it. d must not exceed L/2 (one image per pair); the points must lie
+    in the box up to a period (they are binned by their wrapped coordinate).
+
     The partition does not depend on the order of the points; the component
     numbers do (the first point of each component in input order gets the
     lowest number): callers label components by their smallest particle id.
@@ -20,17 +26,46 @@ Description
 
 #include "primitives.H"
 
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 namespace sph
 {
 
+//- The periodic directions of the labelling: origin and length of the period
+struct periodicBox
+{
+    Vec3 min, length;
+    std::array<bool, 3> periodic{false, false, false};
+    bool any() const { return periodic[0] || periodic[1] || periodic[2]; }
+    //- b - a by the minimum image along the periodic directions
+    Vec3 minImage(const Vec3& a, const Vec3& b) const
+    {
+        Vec3 r = b - a;
+        for (int k = 0; k < 3; ++k)
+            if (periodic[k]) r[k] -= length[k]*std::nearbyint(r[k]/length[k]);
+        return r;
+    }
+    //- x wrapped into [min, min + length) along the periodic directions
+    Vec3 wrap(Vec3 x) const
+    {
+        for (int k = 0; k < 3; ++k)
+            if (periodic[k])
+            {
+                x[k] -= length[k]*std::floor((x[k] - min[k])/length[k]);
+                if (x[k] >= min[k] + length[k]) x[k] = min[k];     // rounding at the top face
+            }
+        return x;
+    }
+};
+
 //- Points binned into cubes of side d: the neighbour search of the labelling
 class pointBins
 {
 public:
-    pointBins(const std::vector<Vec3>& pts, scalar d, int dim);
+    pointBins(const std::vector<Vec3>& pts, scalar d, int dim, const periodicBox& box = periodicBox());
 
     //- Call f(j) for every point j within d of p (p need not be one of the points)
     template<class F>
@@ -46,6 +81,11 @@ private:
     std::int64_t findCell(std::int64_t key) const;
     bool within(const Vec3& a, const Vec3& b) const
     {
+        if (periodic_)
+        {
+            const Vec3 r = box_.minImage(a, b);
+            return r.x*r.x + r.y*r.y + (dim_ == 3 ? r.z*r.z : 0.0) <= d2_;
+        }
         const scalar dx = a.x - b.x, dy = a.y - b.y, dz = dim_ == 3 ? a.z - b.z : 0.0;
         return dx*dx + dy*dy + dz*dz <= d2_;
     }
@@ -53,7 +93,10 @@ private:
     const std::vector<Vec3>& pts_;
     scalar d_, d2_;
     int dim_;
-    Vec3 lo_;
+    periodicBox box_;
+    bool periodic_ = false;
+    Vec3 lo_, cell_;                        // cell side per direction (d, or L/floor(L/d))
+    std::array<std::int64_t, 3> nPeriod_{0, 0, 0};   // cells along a periodic direction (0: not)
     std::vector<std::uint32_t> order_;      // points sorted by cell
     std::vector<std::int64_t> cellKey_;     // occupied cells, in key order
     std::vector<std::uint32_t> cellStart_;  // their ranges in order_ (nCells + 1)

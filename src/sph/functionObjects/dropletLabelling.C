@@ -31,25 +31,63 @@ scalar equivalentDiameter(scalar V, int dim)
     return dim == 2 ? std::sqrt(4*V/kernels::pi) : std::cbrt(6*V/kernels::pi);
 }
 
+//- Along each periodic direction the droplet's coordinates unwrapped: cut the period
+//  at the widest gap between the particles' wrapped coordinates, so a droplet across
+//  the face is contiguous; none wider than d (the period covered): wrapsPeriod, and
+//  the minimum image from the smallest-id particle instead (dropletLabelling.H)
+std::vector<Vec3> unwrapped(const std::vector<dropletParticle>& all, const std::uint32_t* idx, std::size_t n,
+                            const periodicBox& box, scalar d, std::uint8_t& wraps)
+{
+    std::vector<Vec3> x(n);
+    for (std::size_t k = 0; k < n; ++k) x[k] = all[idx[k]].pos();
+    wraps = 0;
+    for (int c = 0; c < 3; ++c)
+    {
+        if (!box.periodic[c]) continue;
+        const scalar L = box.length[c];
+        scalar lo = x[0][c], hi = lo;
+        for (const Vec3& p : x) { lo = std::min(lo, p[c]); hi = std::max(hi, p[c]); }
+        if (hi - lo < 0.5*L) continue;      // inside the box: as it is (the common case, no sort)
+        std::vector<scalar> s(n);
+        for (std::size_t k = 0; k < n; ++k) s[k] = box.wrap(x[k])[c];
+        std::sort(s.begin(), s.end());
+        scalar gap = s[0] + L - s[n - 1], cut = s[0];       // the gap across the face
+        for (std::size_t k = 1; k < n; ++k)
+            if (s[k] - s[k - 1] > gap) { gap = s[k] - s[k - 1]; cut = s[k]; }
+        if (gap > d)
+            for (Vec3& p : x) { p[c] = box.wrap(p)[c]; if (p[c] < cut) p[c] += L; }   // from cut to cut + L
+        else
+        {
+            wraps |= std::uint8_t(1u << c);
+            for (Vec3& p : x) p[c] = x[0][c] + box.minImage(x[0], p)[c];
+        }
+    }
+    return x;
+}
+
 //- One cluster's row from its particles all[idx[0..n)], sorted by id (the order of every sum)
 dropletRow makeRow(const std::vector<dropletParticle>& all, const std::uint32_t* idx, std::size_t n,
-                   const dropletOptions& o, int dim)
+                   const dropletOptions& o, int dim, const periodicBox& box, scalar d)
 {
     auto p = [&](std::size_t k) -> const dropletParticle& { return all[idx[k]]; };
     dropletRow r;
     r.minId = p(0).id;
     r.n = label(n);
+    std::vector<Vec3> xs;
+    if (box.any()) xs = unwrapped(all, idx, n, box, d, r.wrapsPeriod);
+    auto x = [&](std::size_t k) { return box.any() ? xs[k] : p(k).pos(); };
     Vec3 mx, mu;
     for (std::size_t k = 0; k < n; ++k)
     {
         r.V += p(k).V;
         r.M += p(k).m;
-        mx += p(k).m*p(k).pos();
+        mx += p(k).m*x(k);
         mu += p(k).m*Vec3(p(k).ux, p(k).uy, p(k).uz);
         r.touches = r.touches || p(k).touch;
         r.ids.push_back(p(k).id);
     }
-    r.centre = mx/r.M;
+    const Vec3 centre = mx/r.M;             // of the unwrapped droplet
+    r.centre = box.wrap(centre);
     r.U = mu/r.M;
     r.d = equivalentDiameter(r.V, dim);
     // paper Fig. 5: the volume inside the equivalent sphere about the centre of mass
@@ -60,10 +98,10 @@ dropletRow makeRow(const std::vector<dropletParticle>& all, const std::uint32_t*
     r.sMax = -r.sMin;
     for (std::size_t k = 0; k < n; ++k)
     {
-        Vec3 rel = p(k).pos() - r.centre;
+        Vec3 rel = x(k) - centre;
         if (dim == 2) rel.z = 0;
         if (dot(rel, rel) <= R2) inside += p(k).V;
-        const scalar s = dot(p(k).pos(), a);
+        const scalar s = dot(x(k), a);      // the unwrapped extent: across a periodic face
         r.sMin = std::min(r.sMin, s);
         r.sMax = std::max(r.sMax, s);
     }
@@ -77,7 +115,7 @@ void packRow(std::vector<char>& b, const dropletRow& r)
 {
     putBytes(b, r.minId); putBytes(b, r.n); putBytes(b, r.V); putBytes(b, r.M); putBytes(b, r.d);
     putBytes(b, r.sphericity); putBytes(b, r.centre); putBytes(b, r.U); putBytes(b, r.touches);
-    putBytes(b, r.sMin); putBytes(b, r.sMax); putBytes(b, r.key);
+    putBytes(b, r.sMin); putBytes(b, r.sMax); putBytes(b, r.key); putBytes(b, r.wrapsPeriod);
     for (label id : r.ids) putBytes(b, id);
 }
 
@@ -88,6 +126,7 @@ dropletRow unpackRow(const char*& q)
     r.d = getBytes<scalar>(q); r.sphericity = getBytes<scalar>(q); r.centre = getBytes<Vec3>(q);
     r.U = getBytes<Vec3>(q); r.touches = getBytes<bool>(q); r.sMin = getBytes<scalar>(q);
     r.sMax = getBytes<scalar>(q); r.key = getBytes<std::array<char, 32>>(q);
+    r.wrapsPeriod = getBytes<std::uint8_t>(q);
     r.ids.resize(std::size_t(r.n));
     for (label& id : r.ids) id = getBytes<label>(q);
     return r;
@@ -109,7 +148,7 @@ struct ghostExchange
 };
 
 ghostExchange exchangeGhosts(std::vector<dropletParticle>& liquid, std::vector<dropletParticle>& anchors,
-                             scalar d, int dim)
+                             scalar d, int dim, const periodicBox& pb)
 {
     const int nP = Pstream::nProcs(), me = Pstream::myProcNo();
     const scalar inf = std::numeric_limits<scalar>::infinity();
@@ -118,10 +157,16 @@ ghostExchange exchangeGhosts(std::vector<dropletParticle>& liquid, std::vector<d
         for (const auto& p : *set)
             for (int k = 0; k < 3; ++k) { box[k] = std::min(box[k], p.pos()[k]); box[3 + k] = std::max(box[3 + k], p.pos()[k]); }
     const std::vector<double> boxes = Pstream::allGather(box);
+    // within d of rank r's box, or of its periodic images (the labelling pairs by the minimum image)
     auto near = [&](const dropletParticle& p, int r)
     {
         for (int k = 0; k < dim; ++k)
-            if (p.pos()[k] < boxes[6*r + k] - d || p.pos()[k] > boxes[6*r + 3 + k] + d) return false;
+        {
+            const scalar x = p.pos()[k], lo = boxes[6*r + k] - d, hi = boxes[6*r + 3 + k] + d;
+            const scalar L = pb.periodic[k] ? pb.length[k] : 0;
+            const bool in = (x >= lo && x <= hi) || (L > 0 && ((x + L >= lo && x + L <= hi) || (x - L >= lo && x - L <= hi)));
+            if (!in) return false;
+        }
         return true;
     };
     ghostExchange g;
@@ -221,6 +266,7 @@ std::vector<dropletParticle> clustersToSum(const runState& s, const dropletOptio
 {
     const int dim = s.model.dim, nP = Pstream::nProcs();
     const scalar d = o.connectionDistance*s.model.dx;
+    const periodicBox pb = labellingBox(s.model);
     std::vector<dropletParticle> liquid, anchors;
     const particleFields& P = s.P;
     std::size_t nMine = 0;
@@ -248,18 +294,18 @@ std::vector<dropletParticle> clustersToSum(const runState& s, const dropletOptio
     }
     const std::size_t nOwnLiquid = liquid.size();
     ghostExchange g;
-    if (Pstream::parRun()) g = exchangeGhosts(liquid, anchors, d, dim);
+    if (Pstream::parRun()) g = exchangeGhosts(liquid, anchors, d, dim, pb);
 
     // local components, labelled by their smallest id, then merged over the ranks
     std::uint32_t nComp = 0;
     std::vector<std::uint32_t> comp;
     {
         const std::vector<Vec3> x = positions(liquid);
-        comp = connectedComponents(pointBins(x, d, dim), liquid.size(), nComp);
+        comp = connectedComponents(pointBins(x, d, dim, pb), liquid.size(), nComp);
         if (o.patch >= 0)
         {
             const std::vector<Vec3> xa = positions(anchors);
-            const std::vector<std::uint8_t> near = nearAny(x, pointBins(xa, d, dim));
+            const std::vector<std::uint8_t> near = nearAny(x, pointBins(xa, d, dim, pb));
             for (std::size_t i = 0; i < nOwnLiquid; ++i) liquid[i].touch = liquid[i].touch || near[i];
         }
     }
@@ -292,9 +338,21 @@ std::vector<dropletParticle> clustersToSum(const runState& s, const dropletOptio
 
 } // namespace
 
+periodicBox labellingBox(const sphModel& model)
+{
+    periodicBox b;
+    b.min = model.domain.min;
+    b.length = model.domain.length();
+    b.periodic = model.domain.periodic;
+    if (model.dim == 2) b.periodic[2] = false;
+    return b;
+}
+
 dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
 {
     const int dim = s.model.dim, nP = Pstream::nProcs();
+    const periodicBox pb = labellingBox(s.model);
+    const scalar d = o.connectionDistance*s.model.dx;
     // the labelling's work arrays are gone when this returns
     const std::vector<dropletParticle> home = clustersToSum(s, o);
     // by label, then by id: two stable radix sorts (linear, unlike a comparison sort)
@@ -318,7 +376,7 @@ dropletFrame labelDroplets(const runState& s, const dropletOptions& o)
     {
         while (e < home.size() && labelAt(e) == labelAt(b)) ++e;
         if (label(e - b) < o.minParticles) { ++f.nDismissed; f.nDismissedParticles += label(e - b); continue; }
-        dropletRow r = makeRow(home, order.data() + b, e - b, o, dim);
+        dropletRow r = makeRow(home, order.data() + b, e - b, o, dim, pb, d);
         if (Pstream::parRun()) packRow(rowBytes, r);
         else rows.push_back(std::move(r));
     }

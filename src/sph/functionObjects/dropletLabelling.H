@@ -37,11 +37,31 @@ Description
                  8 bytes little-endian int64, concatenated; 32 lower-case hex
                  characters (python: hashlib.md5(np.sort(ids).astype('<i8').tobytes()))
     Clusters of fewer than minParticles particles are dismissed and counted.
-    Periodic directions are not followed: a droplet cut by a periodic face is
-    two droplets.
+
+    Periodic directions (the setup's domain) are followed: particles are
+    connected across a periodic face by the minimum-image distance (the
+    connection distance must not exceed half a periodic length: a FOAM FATAL IO
+    error on connectionDistance), and in parallel a rank's ghosts include the
+    periodic images of the particles near its box (from any rank, itself too:
+    the minimum image pairs them). A droplet cut by a periodic face is one.
+    Its centre, sphericity and axial extent come from its positions unwrapped
+    along each periodic direction: the period is cut at the widest gap between
+    the particles' wrapped coordinates (a droplet inside the box, spanning less
+    than half the period, is taken as it is), so the droplet is contiguous; the
+    centre written is wrapped back into the box. A droplet whose coordinates
+    along a periodic direction leave no gap wider than the connection distance
+    around the period (an intact periodic column, or a ligament that spans it)
+    has no unique centre along it: there its positions are the minimum images
+    from its smallest-id particle (within half a period of it), the centre is
+    theirs (wrapped), and wrapsPeriod has the direction's bit set (1 x, 2 y,
+    4 z). The intact length is the unwrapped axial extent (sMax - sMin): across
+    a periodic face it is measured through the face, and for a droplet that
+    wraps the axis' period it is at most that period. sliceStatistics counts a
+    droplet in the slice of its (wrapped) centre.
 \*---------------------------------------------------------------------------*/
 #pragma once
 
+#include "clusterLabelling.H"
 #include "dictionary.H"
 #include "functionObject.H"
 #include "geometry.H"
@@ -88,6 +108,7 @@ struct dropletRow
     bool touches = false;                   // intactLength: touches the patch or region
     scalar sMin = 0, sMax = 0;              // extent along the intactLength axis
     std::array<char, 32> key{};
+    std::uint8_t wrapsPeriod = 0;           // bits 1 x, 2 y, 4 z: no unique centre along it
     std::vector<label> ids;                 // sorted
 };
 
@@ -103,6 +124,9 @@ struct dropletFrame
 };
 
 dropletFrame labelDroplets(const runState& s, const dropletOptions& o);
+
+//- The model's periodic directions as the labelling sees them (z not in 2D)
+periodicBox labellingBox(const sphModel& model);
 
 //- The md5 key of sorted ids (the byte form above), in hex
 std::array<char, 32> dropletKey(const std::vector<label>& sortedIds);

@@ -50,6 +50,13 @@ void dropletOptions::resolve(const sphModel& model)
         fatalIOError("phase '" + phaseName + "' is not a phase of constant/phaseProperties",
                      dict_.location("phase"), dict_.scopedKey("phase"), names);
     }
+    // one image per pair across a periodic face (dropletLabelling.H)
+    for (int k = 0; k < model.dim; ++k)
+        if (model.domain.periodic[k] && 2*connectionDistance*model.dx > model.domain.length()[k])
+            fatalIOError(msg() << "connectionDistance " << connectionDistance << " dx = " << connectionDistance*model.dx
+                         << " m exceeds half the periodic length " << model.domain.length()[k] << " m in direction "
+                         << "xyz"[k] << " of the domain: give at most " << 0.5*model.domain.length()[k]/model.dx,
+                         dict_.location("connectionDistance"), dict_.scopedKey("connectionDistance"));
     if (!intact) return;
     const dictionary& il = dict_.subDict("intactLength");
     if (!patchName.empty())

@@ -70,7 +70,7 @@ void writeDropletTable(const fs::path& file, const runState& s, const dropletOpt
     const std::size_t n = f.rows.size();
     std::vector<label> nParticles(n), offsets(n + 1, 0), ids;
     std::vector<double> volume(n), diameter(n), centre(3*n), velocity(3*n), sphericity(n);
-    std::vector<std::uint8_t> touches(n);
+    std::vector<std::uint8_t> touches(n), wraps(n);
     std::string keys;
     for (std::size_t k = 0; k < n; ++k)
     {
@@ -83,6 +83,7 @@ void writeDropletTable(const fs::path& file, const runState& s, const dropletOpt
         sphericity[k] = r.sphericity;
         for (int c = 0; c < 3; ++c) { centre[3*k + c] = r.centre[c]; velocity[3*k + c] = r.U[c]; }
         touches[k] = r.touches;
+        wraps[k] = r.wrapsPeriod;
         keys.append(r.key.data(), r.key.size());
     }
     bool ok = false;
@@ -101,6 +102,7 @@ void writeDropletTable(const fs::path& file, const runState& s, const dropletOpt
             w.doubles("velocity", velocity, 3);
             w.doubles("sphericity", sphericity);
             w.dataset("touches", H5T_STD_U8LE, H5T_NATIVE_UINT8, touches.data(), n);
+            w.dataset("wrapsPeriod", H5T_STD_U8LE, H5T_NATIVE_UINT8, wraps.data(), n);
             w.labels("offsets", offsets);
             w.labels("ids", ids);
             w.labels("nDismissed", {f.nDismissed});

@@ -26,6 +26,9 @@ Description
         sphericity  (n) in [0, 1]
         touches     (n) uint8: 1 if the droplet touches the intactLength patch
                     or region (0 without intactLength)
+        wrapsPeriod (n) uint8: bits 1 x, 2 y, 4 z set where the droplet wraps
+                    that periodic direction (no unique centre: dropletLabelling.H);
+                    absent in tables written before it (read as 0)
         offsets     (n + 1) int64, ids (sum of nParticles) int64: droplet k's
                     particle ids, sorted, are ids[offsets[k]:offsets[k+1]] (CSR)
         nDismissed [1], dismissedParticles [1] (int64), intactLength [1]
@@ -42,6 +45,9 @@ Description
     particles carry their patch) or the region (one of its particles inside);
     0 when none touches or without intactLength (of two as large, the one with
     the smaller smallest id).
+    Periodic faces are followed: a droplet across one is one droplet, its
+    centre (wrapped into the box), sphericity and axial extent from its
+    unwrapped positions (dropletLabelling.H).
     Cost: about 1 us of CPU per particle of the phase and labelling (3D,
     tests/bench/benchDroplets.C), a third of a 3D time step's: every 50 steps
     it adds under 1 % to a run.
