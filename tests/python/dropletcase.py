@@ -7,6 +7,7 @@ the fluid regions given (uniform pressure: every particle has V = m/rho = dx^2).
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 from sphcase import dambreak_case, run, write
@@ -99,3 +100,49 @@ def drops(cd: float = 1.5, wc: str = "writeTime", wi: float = 1) -> str:
 def decompose_dict(case: Path, n: int) -> None:
     write(case, "system/decomposeParDict", HEADER % "decomposeParDict"
           + f"numberOfSubdomains {n};\nmethod simple;\nsimpleCoeffs {{ n ({n} 1 1); delta 0.001; }}\n")
+
+
+# A fully periodic box of side PL (2D: x y; 3D: x y z) of gas, at zero gravity, with droplets of
+# 'liquid' (multiphase): droplets cut by the periodic faces, given as their images' pieces
+PL = {2: 0.3, 3: 0.1}
+PDX = {2: DX, 3: 0.01}
+PERIODIC_DROPS = """
+    drops { type droplets; phase liquid; connectionDistance 1.5; minParticles 5; writeControl timeStep;
+            writeInterval 2; intactLength { region { type box; min (-1 -1 -1); max (2 2 2); } axis (1 0 0); } }
+"""
+
+
+def periodic_images(name: str, centre, r: float, dim: int) -> str:
+    """A circle (sphere) of liquid and its images across the periodic faces it crosses."""
+    L, out = PL[dim], []
+    axes = [[0.0] + ([L] if c - r < 0 else []) + ([-L] if c + r > L else []) for c in centre[:dim]]
+    for k, s in enumerate(itertools.product(*axes)):
+        c = [centre[a] + (s[a] if a < dim else 0) for a in range(3)]
+        out.append(f"    {name}{k} {{ phase liquid; geometry {{ type sphere; centre ({c[0]} {c[1]} {c[2]}); "
+                   f"radius {r}; }} }}\n")
+    return "".join(out)
+
+
+def periodic_case(root: Path, dim: int, fluids: str, functions: str = PERIODIC_DROPS, end_time: float = 0.0) -> Path:
+    """The periodic box of `fluids` (liquid; gas fills the rest), set up by sphSetParticles."""
+    L, dx, z = PL[dim], PDX[dim], "z" if dim == 3 else ""
+    case = Path(root)
+    for d in ("system", "constant"):
+        (case / d).mkdir(parents=True)
+    write(case, "system/controlDict", HEADER % "controlDict" +
+          f"application sphFoam; startFrom latestTime; startTime 0; stopAt endTime; endTime {end_time:g};\n"
+          f"deltaT 1e-4; adjustTimeStep yes; writeControl adjustableRunTime; writeInterval {max(end_time, 1):g};\n"
+          "particleFormats (vtkhdf);\nfunctions\n{\n" + functions + "}\n")
+    write(case, "system/sphSchemes", HEADER % "sphSchemes" + "kernel quintic; hByDx 1; timeIntegration predictorCorrector;\n")
+    write(case, "constant/g", HEADER % "g" + "dimensions [0 1 -2 0 0 0 0]; value (0 0 0);\n")
+    write(case, "constant/phaseProperties", HEADER % "phaseProperties" +
+          "model multiphase; phases (liquid gas);\n"
+          "liquid { rho0 1000; nu 1e-6; c 10; gamma 7; pBack 0; }\n"
+          "gas { rho0 1; nu 1e-5; c 10; gamma 1; pBack 0; }\nviscosity cleary;\n")
+    write(case, "system/sphSetParticlesDict", HEADER % "sphSetParticlesDict" +
+          f"dimension {dim}; dx {dx}; origin (0 0 0);\n"
+          f"domain {{ min (0 0 0); max ({L} {L} {L if dim == 3 else 0}); periodic (x y {z}); }}\n"
+          "fluids {\n" + fluids +
+          "  gas { phase gas; geometry { type box; min (-1 -1 -1); max (2 2 2); } }\n}\n")
+    run("sphSetParticles", case)
+    return case
