@@ -7,8 +7,7 @@ against OpenFOAM's ``regionSizeDistribution`` on an interFoam run of the same sc
     python -m sph4foam.dropletsVOF column VOF_CASE [--field alpha.liquid] [--radius 1]
         [--amplitude 0.05] [--wavelength 9] [--axis-origin 0 0] [--samples 6]
     python -m sph4foam.dropletsVOF compare --sph SPH_CASE --vof VOF_CASE
-        [--sph-name drops] [--vof-name drops] [--mirror 8]
-        [--box XMIN YMIN ZMIN XMAX YMAX ZMAX --periodic xyz] [--time T]
+        [--sph-name drops] [--vof-name drops] [--mirror 8] [--time T]
         [--out-csv F.csv] [--out-png F.png]
 
 column
@@ -16,10 +15,8 @@ column
     the z axis through (x0, y0), per cell from samples^3 points on a uniform sub-grid of the
     cell (cubic cells, as blockMesh's uniform blocks give).
 compare
-    SPH: the tables ``SPH/postProcessing/<sph-name>/<start>/droplets_<index>.h5``. The
-    labelling does not follow periodic faces, so droplets of one written time that come
-    closer than the connection distance across a periodic face of --box are merged here
-    (their volumes added; the particle positions from ``<time>/particles.hdf``).
+    SPH: the tables ``SPH/postProcessing/<sph-name>/<start>/droplets_<index>.h5`` (the
+    labelling follows the periodic faces: a drop cut by one is one row).
     VOF: ``VOF/postProcessing/<vof-name>/<time>/`` of regionSizeDistribution (setFormat
     raw): per diameter bin the drop count and the sum of the drop volumes (sum alpha V over
     a region). --mirror M: the VOF case is 1/M of the scene, cut by symmetry planes through
@@ -43,7 +40,7 @@ import numpy as np
 from .common import cli
 from .common.foamfields import patch_types, write_scalar_field
 
-__all__ = ["column_fraction", "write_column", "merge_periodic", "read_vof_distribution", "bin_drops",
+__all__ = ["column_fraction", "write_column", "read_vof_distribution", "bin_drops",
            "smd", "main"]
 
 
@@ -77,53 +74,6 @@ def write_column(vof_case, field="alpha.liquid", radius=1.0, amplitude=0.05, wav
     write_scalar_field(target, frac, patch_types(target),
                        f"r < {radius:g} (1 + {amplitude:g} cos(2 pi z/{wavelength:g})), {samples}^3 samples per cell")
     return frac
-
-
-# --------------------------------------------------------------------------- SPH side
-
-
-def merge_periodic(table, points_by_id: dict, lo, hi, periodic: str, reach: float) -> list[np.ndarray]:
-    """Groups of droplet indices of one table that touch across a periodic face.
-
-    ``points_by_id``: id -> position; two droplets are one when a particle of each lies
-    within ``reach`` across a periodic face of the box [lo, hi] (cKDTree's periodic box)."""
-    from scipy.spatial import cKDTree
-
-    n = len(table)
-    if n == 0:
-        return []
-    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
-    pts, owner = [], []
-    for k in range(n):
-        ids = table.droplet_ids(k)
-        pts.append(np.array([points_by_id[i] for i in ids]))
-        owner.append(np.full(len(ids), k))
-    pts, owner = np.concatenate(pts), np.concatenate(owner)
-    box = np.array([hi[a] - lo[a] if "xyz"[a] in periodic else 0.0 for a in range(3)])
-    # cKDTree wants coordinates in [0, L) along the periodic axes; a large box elsewhere
-    x = pts - lo
-    big = 10 * (np.ptp(x, axis=0).max() + reach + 1.0)
-    for a in range(3):
-        if box[a] == 0:
-            box[a] = big
-            x[:, a] += 0.5 * big - x[:, a].mean()
-        else:
-            x[:, a] = np.mod(x[:, a], box[a])
-    pairs = cKDTree(x, boxsize=box).query_pairs(reach, output_type="ndarray")
-    parent = np.arange(n)
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for i, j in pairs:
-        a, b = find(owner[i]), find(owner[j])
-        if a != b:
-            parent[max(a, b)] = min(a, b)
-    roots = np.array([find(k) for k in range(n)])
-    return [np.nonzero(roots == r)[0] for r in np.unique(roots)]
 
 
 # --------------------------------------------------------------------------- VOF side
@@ -176,31 +126,19 @@ def smd(diameters) -> float:
 # --------------------------------------------------------------------------- both sides at one time
 
 
-def sph_drops(sph_case, name: str, box=None, periodic: str = "") -> dict[float, np.ndarray]:
-    """``{time: (n, 2) array of (diameter, volume)}`` of the SPH droplets at every labelled
-    time, droplets touching across periodic faces merged (they are one drop)."""
+def sph_drops(sph_case, name: str) -> dict[float, np.ndarray]:
+    """``{time: (n, 2) array of (diameter, volume)}`` of the SPH droplets at every labelled time."""
     from .droplets import droplet_tables, read_droplet_table
-    from .particles import particle_series, read_particles
 
     root = Path(sph_case) / "postProcessing" / name
     tables = [t for d in sorted(root.glob("*")) if d.is_dir() for t in droplet_tables(d)]
     if not tables:
         raise cli.InputError("no droplet tables (droplets_<index>.h5)", root,
                              "run sphFoam with a 'droplets' function object of that name (or give --sph-name)")
-    files = {round(t, 9): p for t, p in particle_series(sph_case)} if periodic else {}
     out = {}
     for path in tables:
-        tab = read_droplet_table(path)
-        groups = [np.array([k]) for k in range(len(tab))]
-        if periodic and len(tab):
-            part = files.get(round(tab.time, 9))
-            if part is None:
-                raise cli.InputError(f"no particle file at t = {tab.time:g} to merge droplets across periodic faces",
-                                     path, "label at write times (writeControl writeTime), or leave out --periodic")
-            d = read_particles(part)
-            by_id = dict(zip(d["id"].tolist(), d["points"]))
-            groups = merge_periodic(tab, by_id, box[:3], box[3:], periodic, tab.connection_distance * tab.dx)
-        vol = np.array([tab.volume[g].sum() for g in groups])
+        tab = read_droplet_table(path, ids=False)
+        vol = tab.volume
         dia = (6 * vol / math.pi) ** (1 / 3) if tab.dimension == 3 else (4 * vol / math.pi) ** 0.5
         out[tab.time] = np.column_stack([dia, vol]) if len(vol) else np.empty((0, 2))
     return dict(sorted(out.items()))
@@ -247,14 +185,10 @@ def _compare(a) -> int:
     for what, c in (("--sph", a.sph), ("--vof", a.vof)):
         if not Path(c).is_dir():
             raise cli.InputError("no such case directory", c, f"give the {what} case")
-    if a.periodic and a.box is None:
-        raise cli.InputError("--periodic needs --box", None, "give --box XMIN YMIN ZMIN XMAX YMAX ZMAX")
-    if set(a.periodic) - set("xyz"):
-        raise cli.InputError(f"--periodic {a.periodic!r} is not made of x, y and z", None, "give e.g. --periodic xyz")
     if not a.mirror > 0:
         raise cli.InputError(f"--mirror {a.mirror:g} is not positive", None, "give the scene's size over the case's")
     vof = vof_drops(a.vof, a.vof_name, a.field, a.mirror)
-    sph = sph_drops(a.sph, a.sph_name, a.box, a.periodic)
+    sph = sph_drops(a.sph, a.sph_name)
     t_vof = [t for t, h in vof.items()]
     t = a.time if a.time is not None else max(t for t, h in vof.items() if h is not None)
     tv = min(t_vof, key=lambda x: abs(x - t))
@@ -303,9 +237,6 @@ def _parser():
     m.add_argument("--vof-name", default="drops", help="the regionSizeDistribution's name (default drops)")
     m.add_argument("--field", default="alpha.liquid", help="the VOF field (its times; default alpha.liquid)")
     m.add_argument("--mirror", type=float, default=1.0, help="the scene is M times the VOF case (default 1)")
-    m.add_argument("--box", type=float, nargs=6, default=None, metavar="X",
-                   help="the SPH domain box (xmin ymin zmin xmax ymax zmax) for --periodic")
-    m.add_argument("--periodic", default="", help="periodic directions of the SPH case, e.g. xyz")
     m.add_argument("--time", type=float, default=None, help="the time compared (default the VOF's latest with drops)")
     m.add_argument("--out-csv", default="dropletsVOF.csv")
     m.add_argument("--out-png", default="dropletsVOF.png")

@@ -1,6 +1,7 @@
-"""sph4foam.dropletsVOF on known answers: the initial column's volume, droplets merged across
-periodic faces, the bins of regionSizeDistribution's histogram with the symmetry factor,
-SMD. Synthetic inputs only (no solver runs)."""
+"""sph4foam.dropletsVOF on known answers: the initial column's volume, the bins of
+regionSizeDistribution's histogram with the symmetry factor, SMD. Synthetic inputs only
+(no solver runs; the labelling across periodic faces is the droplets function object's:
+test_droplets_periodic.py)."""
 
 from __future__ import annotations
 
@@ -8,8 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from sph4foam.dropletsVOF import (bin_drops, column_fraction, compare_at, merge_periodic,
-                                  read_vof_distribution, smd)
+from sph4foam.dropletsVOF import bin_drops, column_fraction, compare_at, read_vof_distribution, smd
 
 
 def test_column_volume():
@@ -25,32 +25,6 @@ def test_column_volume():
     assert frac.min() == 0.0 and frac.max() == 1.0
     # a cell on the axis at the bulge is liquid, one in the corner gas
     assert frac[0] == 1.0 and frac[-1] == 0.0
-
-
-class _T:
-    """A droplet table stand-in: droplet k holds the ids groups[k]."""
-
-    def __init__(self, groups):
-        self.groups = [np.asarray(g) for g in groups]
-
-    def __len__(self):
-        return len(self.groups)
-
-    def droplet_ids(self, k):
-        return self.groups[k]
-
-
-def test_merge_across_periodic_faces():
-    """Box [0, 1]^2 x [0, 2], periodic in z: droplets 0 (near z = 0) and 1 (near z = 2) are
-    0.1 apart across the face and merge; droplet 2 in the middle stays alone; without
-    'z' in periodic nothing merges."""
-    pos = {0: (0.5, 0.5, 0.02), 1: (0.5, 0.5, 0.05), 2: (0.5, 0.5, 1.95), 3: (0.5, 0.5, 1.9),
-           4: (0.5, 0.5, 1.0), 5: (0.5, 0.55, 1.0)}
-    tab = _T([[0, 1], [2, 3], [4, 5]])
-    groups = merge_periodic(tab, {k: np.array(v) for k, v in pos.items()}, (0, 0, 0), (1, 1, 2), "z", 0.15)
-    assert sorted(map(list, groups)) == [[0, 1], [2]]
-    groups = merge_periodic(tab, {k: np.array(v) for k, v in pos.items()}, (0, 0, 0), (1, 1, 2), "xy", 0.15)
-    assert sorted(map(list, groups)) == [[0], [1], [2]]
 
 
 def test_bins_and_smd():

@@ -280,9 +280,6 @@ FAULTS = {
                           ["{vof}/postProcessing/nosuch", "regionSizeDistribution"]),
     "dvof-no-tables": ("dropletsVOF", "compare --sph {good} --vof {vof} --field alpha.water",
                        ["{good}/postProcessing/drops", "droplet tables"]),
-    "dvof-periodic": ("dropletsVOF", "compare --sph {good} --vof {vof} --periodic xw --box 0 0 0 1 1 1",
-                      ["--periodic", "xw"]),
-    "dvof-box": ("dropletsVOF", "compare --sph {good} --vof {vof} --periodic z", ["--periodic needs --box"]),
     "dvof-column": ("dropletsVOF", "column {empty}", ["{empty}", "0/alpha.liquid"]),
     # sprayStatistics, spectrum (issue 13): no tables, a truncated table, probe files with one column or a cut row
     "spray-no-tables": ("sprayStatistics", "-case {empty}", ["{empty}/postProcessing/droplets", "droplets"]),
