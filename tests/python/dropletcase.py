@@ -137,8 +137,8 @@ def periodic_case(root: Path, dim: int, fluids: str, functions: str = PERIODIC_D
     write(case, "constant/g", HEADER % "g" + "dimensions [0 1 -2 0 0 0 0]; value (0 0 0);\n")
     write(case, "constant/phaseProperties", HEADER % "phaseProperties" +
           "model multiphase; phases (liquid gas);\n"
-          "liquid { rho0 1000; nu 1e-6; c 10; gamma 7; pBack 0; }\n"
-          "gas { rho0 1; nu 1e-5; c 10; gamma 1; pBack 0; }\nviscosity cleary;\n")
+          "liquid { rho0 1; nu 1e-4; c 10; gamma 7; pBack 1; }\n"       # ratio 0.1 and a background
+          "gas { rho0 0.1; nu 1e-3; c 10; gamma 1; pBack 1; }\nviscosity cleary;\n")  # pressure: a quiet start
     write(case, "system/sphSetParticlesDict", HEADER % "sphSetParticlesDict" +
           f"dimension {dim}; dx {dx}; origin (0 0 0);\n"
           f"domain {{ min (0 0 0); max ({L} {L} {L if dim == 3 else 0}); periodic (x y {z}); }}\n"

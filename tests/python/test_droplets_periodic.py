@@ -105,7 +105,8 @@ def test_band_wraps_the_period(case2d):
     assert t.wraps_period[k] == 1                                 # x only
     assert t.n_particles[k] == 4*round(L2/PDX[2])                 # four rows around the period
     assert t.centre[k][1] == pytest.approx(0.15, abs=1e-12) and 0 <= t.centre[k][0] < L2
-    assert t.sphericity[k] < 0.2
+    # the circle of the band's area, radius (240/pi)^(1/2) dx = 8.7 dx, holds about 17 of its 60 columns
+    assert 0.25 < t.sphericity[k] < 0.35
     # the intact length (the region holds everything: the largest droplet, the band) is its
     # extent through the faces along x, under a period
     assert L2 - 2*PDX[2] < t.intact_length < L2
@@ -159,7 +160,7 @@ def ranks(tmp_path_factory):
     """The 2D case run a few steps on 1, 2 and 3 ranks, split along x (simple): A across the
     x faces is on the first and the last rank, B, the band and C cross processor boundaries."""
     root = tmp_path_factory.mktemp("pranks")
-    base = periodic_case(root / "base", 2, FLUIDS_2D, end_time=0.0006)
+    base = periodic_case(root / "base", 2, FLUIDS_2D, end_time=0.001)
     cases = {}
     for n in (1, 2, 3):
         case = shutil.copytree(base, root / f"np{n}")

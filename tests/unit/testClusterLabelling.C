@@ -136,9 +136,9 @@ TEST_P(clusterLabelling, partitionIndependentOfOrder)
 
 //- Periodic in x and y (3D: not z) over the points' box [-1, 1): d from many cells
 //  across the period down to two (L/d = 2.2: the stencil's two sides are one cell)
-class periodicLabelling : public testing::TestWithParam<std::tuple<int, double>> {};
+class clusterLabellingPeriodic : public testing::TestWithParam<std::tuple<int, double>> {};
 
-TEST_P(periodicLabelling, componentsMatchBruteForce)
+TEST_P(clusterLabellingPeriodic, componentsMatchBruteForce)
 {
     const auto [dim, d] = GetParam();
     std::mt19937_64 gen(30 + dim);
@@ -161,7 +161,7 @@ TEST_P(periodicLabelling, componentsMatchBruteForce)
     // the periodic pairs matter: fewer components than without them
     std::uint32_t nOpen = 0;
     connectedComponents(pointBins(p, d, dim), p.size(), nOpen);
-    if (d < 0.5) EXPECT_LT(nComp, nOpen);
+    if (d < 0.5) { EXPECT_LT(nComp, nOpen); }
     // nearAny by the minimum image too
     const std::vector<Vec3> q = randomPoints(200, dim, gen);
     const auto near = nearAny(q, pointBins(p, d, dim, box));
@@ -173,7 +173,7 @@ TEST_P(periodicLabelling, componentsMatchBruteForce)
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(dimsAndReach, periodicLabelling,
+INSTANTIATE_TEST_SUITE_P(dimsAndReach, clusterLabellingPeriodic,
                          testing::Values(std::make_tuple(2, 0.05), std::make_tuple(3, 0.18),
                                          std::make_tuple(2, 0.9), std::make_tuple(3, 0.9)));
 

@@ -75,6 +75,7 @@ Usage (system/controlDict)
     | type               | droplets                                            | -        |
     | phase              | the phase whose particles are labelled              | -        |
     | connectionDistance | largest distance of connected particles, in dx      | 1.5      |
+    |                    | (at most half a periodic length of the domain)      |          |
     | minParticles       | smaller clusters are dismissed (and counted)        | 5        |
     | intactLength       | patch NAME or region {geometry}, and axis (vector)  | none     |
     | writeControl       | timeStep, writeTime or runTime                      | timeStep |

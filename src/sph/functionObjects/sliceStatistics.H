@@ -18,6 +18,9 @@ Description
                 (0 where count is 0)
         U       the droplets' volume-weighted mean velocity sum V U / sum V
                 (0 where count is 0)
+    Across a periodic face: a droplet cut by it counts once, in the slice of its
+    centre (computed from its unwrapped positions and wrapped back into the
+    box, dropletLabelling.H); alpha takes every particle where it is.
     The particle volumes are summed with exactSums (exactSum.H) and the droplet
     figures on the master in the droplets' (smallest id) order: the same bit for
     bit on any rank count.
