@@ -3,6 +3,9 @@
 //
 //     benchDroplets N [N2 ...]                         serial
 //     mpirun -np 2 benchDroplets -parallel N [...]     each rank holds the particles of its half (x)
+//     benchDroplets -periodic N [...]                  the spray's box periodic in x, y and z (a
+//                                                      lattice spacing across each face: the outer
+//                                                      droplets join their images)
 //
 // N particles in droplets of radius 6 dx (a cubic lattice of spacing dx inside each,
 // about 900 particles), their centres on a grid 16 dx apart, so that the cut at
@@ -10,6 +13,7 @@
 #include "dropletLabelling.H"
 #include "Pstream.H"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -71,12 +75,30 @@ int main(int argc, char** argv)
     o.phase = 0;
     const std::vector<double> empty;
     const std::filesystem::path caseDir(".");
+    bool periodic = false;
+    for (int a = 1; a < argc; ++a) periodic = periodic || std::string(argv[a]) == "-periodic";
     for (int a = 1; a < argc; ++a)
     {
         const std::string s = argv[a];
-        if (s == "-parallel") continue;
+        if (s == "-parallel" || s == "-periodic") continue;
         std::size_t nTotal = 0;
         const particleFields P = spray(std::size_t(std::atof(s.c_str())), model.dx, nTotal);
+        if (periodic)
+        {
+            // the box of all ranks' particles, half a spacing beyond them
+            double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+            for (std::size_t i = 0; i < P.nOwned; ++i)
+            {
+                const double x[3] = {P.x[i], P.y[i], P.z[i]};
+                for (int k = 0; k < 3; ++k) { lo[k] = std::min(lo[k], x[k]); hi[k] = std::max(hi[k], x[k]); }
+            }
+            for (int k = 0; k < 3; ++k)
+            {
+                model.domain.min[k] = -Pstream::reduceMax(-lo[k]) - 0.5*model.dx;
+                model.domain.max[k] = Pstream::reduceMax(hi[k]) + 0.5*model.dx;
+            }
+            model.domain.periodic = {true, true, true};
+        }
         const runState st{caseDir, model, P, 0, 0, empty};
         Pstream::barrier();
         const auto t0 = std::chrono::steady_clock::now();
