@@ -7,10 +7,12 @@ the fluid regions given (uniform pressure: every particle has V = m/rho = dx^2).
 
 from __future__ import annotations
 
+import filecmp
 import itertools
+import shutil
 from pathlib import Path
 
-from sphcase import dambreak_case, run, write
+from sphcase import dambreak_case, run, run_parallel, write
 
 DX = 0.005
 
@@ -146,3 +148,29 @@ def periodic_case(root: Path, dim: int, fluids: str, functions: str = PERIODIC_D
           "  gas { phase gas; geometry { type box; min (-1 -1 -1); max (2 2 2); } }\n}\n")
     run("sphSetParticles", case)
     return case
+
+
+def run_on_ranks(base: Path, root: Path, ranks=(1, 2, 3)) -> dict[int, Path]:
+    """Copies of base run by sphFoam on each rank count (simple decomposition along x)."""
+    cases = {}
+    for n in ranks:
+        case = shutil.copytree(base, root / f"np{n}")
+        if n == 1:
+            run("sphFoam", case)
+        else:
+            decompose_dict(case, n)
+            run_parallel("sphFoam", case, n)
+        cases[n] = case
+    return cases
+
+
+def assert_same_post_processing(cases: dict[int, Path]) -> list[Path]:
+    """Every rank count wrote the same files under postProcessing, byte for byte; the files."""
+    ref = cases[1] / "postProcessing"
+    files = sorted(p.relative_to(ref) for p in ref.rglob("*") if p.is_file())
+    for n, case in cases.items():
+        other = case / "postProcessing"
+        assert sorted(p.relative_to(other) for p in other.rglob("*") if p.is_file()) == files
+        for f in files:
+            assert filecmp.cmp(ref / f, other / f, shallow=False), f"{f} differs on {n} ranks"
+    return files

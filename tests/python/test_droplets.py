@@ -16,12 +16,12 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from dropletcase import (BLOB_A, BLOB_B, CHAIN, CUT_CHAIN, DX, FLOOR, PAIR, SETUP_3D, SLICES, circle, decompose_dict,
-                         droplet_case, drops)
+from dropletcase import (BLOB_A, BLOB_B, CHAIN, CUT_CHAIN, DX, FLOOR, PAIR, SETUP_3D, SLICES, assert_same_post_processing,
+                         circle, droplet_case, drops, run_on_ranks)
 from faults import expect_ok, run_python
 from sph4foam.droplets import droplet_key, droplet_tables, read_droplet_series, read_droplet_table
 from sph4foam.particles import KIND_FLUID, read_particles
-from sphcase import run, run_parallel
+from sphcase import run
 
 
 def _post(case, name="drops"):
@@ -152,27 +152,13 @@ def ranks(tmp_path_factory):
     root = tmp_path_factory.mktemp("ranks")
     functions = drops(wc="timeStep", wi=5) + drops(wc="writeTime").replace("drops", "dropsW") + SLICES
     base = droplet_case(root / "base", BLOB_A + CHAIN + BLOB_B + FLOOR + PAIR, functions, end_time=0.003)
-    cases = {}
-    for n in (1, 2, 3):
-        case = shutil.copytree(base, root / f"np{n}")
-        if n == 1:
-            run("sphFoam", case)
-        else:
-            decompose_dict(case, n)
-            run_parallel("sphFoam", case, n)
-        cases[n] = case
-    return cases
+    return run_on_ranks(base, root)
 
 
 def test_same_on_1_2_3_ranks(ranks):
-    ref = ranks[1] / "postProcessing"
-    files = sorted(p.relative_to(ref) for p in ref.rglob("*") if p.is_file())
+    files = assert_same_post_processing(ranks)
     assert len([f for f in files if f.suffix == ".h5"]) >= 8
-    for n in (2, 3):
-        other = ranks[n] / "postProcessing"
-        assert sorted(p.relative_to(other) for p in other.rglob("*") if p.is_file()) == files
-        for f in files:
-            assert filecmp.cmp(ref / f, other / f, shallow=False), f"{f} differs on {n} ranks"
+    ref = ranks[1] / "postProcessing"
     series = read_droplet_series(ref / "drops" / "0" / "droplets.dat")
     assert np.all(series["nDroplets"] == 2) and np.all(series["nDismissed"] == 1)
     # at the start: the pair dismissed, the 4 x 8 block on the floor touches the tank,

@@ -9,20 +9,18 @@ boxsize: the minimum image) agrees; the tables are the same bit for bit on 1, 2 
 3 ranks with droplets cut by a processor boundary and by the periodic faces.
 """
 
-import filecmp
-import shutil
-
 import numpy as np
 import pytest
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from dropletcase import PDX, PERIODIC_DROPS, PL, decompose_dict, periodic_case, periodic_images
+from dropletcase import (PDX, PERIODIC_DROPS, PL, assert_same_post_processing, periodic_case, periodic_images,
+                         run_on_ranks)
 from faults import assert_unchanged, expect_fatal, run_app, snapshot
 from sph4foam.droplets import droplet_key, read_droplet_series, read_droplet_table
 from sph4foam.particles import KIND_FLUID, read_particles
-from sphcase import run, run_parallel
+from sphcase import run
 
 L2 = PL[2]
 # 2D (L = 0.3, dx = 5 mm): A across the x faces, B the same circle in the middle, a band
@@ -161,26 +159,11 @@ def ranks(tmp_path_factory):
     x faces is on the first and the last rank, B, the band and C cross processor boundaries."""
     root = tmp_path_factory.mktemp("pranks")
     base = periodic_case(root / "base", 2, FLUIDS_2D, end_time=0.001)
-    cases = {}
-    for n in (1, 2, 3):
-        case = shutil.copytree(base, root / f"np{n}")
-        if n == 1:
-            run("sphFoam", case)
-        else:
-            decompose_dict(case, n)
-            run_parallel("sphFoam", case, n)
-        cases[n] = case
-    return cases
+    return run_on_ranks(base, root)
 
 
 def test_same_on_1_2_3_ranks(ranks):
-    ref = ranks[1] / "postProcessing"
-    files = sorted(p.relative_to(ref) for p in ref.rglob("*") if p.is_file())
+    files = assert_same_post_processing(ranks)
     assert len([f for f in files if f.suffix == ".h5"]) >= 3
-    for n in (2, 3):
-        other = ranks[n] / "postProcessing"
-        assert sorted(p.relative_to(other) for p in other.rglob("*") if p.is_file()) == files
-        for f in files:
-            assert filecmp.cmp(ref / f, other / f, shallow=False), f"{f} differs on {n} ranks"
-    series = read_droplet_series(ref / "drops" / "0" / "droplets.dat")
+    series = read_droplet_series(ranks[1] / "postProcessing" / "drops" / "0" / "droplets.dat")
     assert np.all(series["nDroplets"] == 6) and np.all(series["nDismissed"] == 0)
