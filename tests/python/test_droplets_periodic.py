@@ -9,6 +9,8 @@ boxsize: the minimum image) agrees; the tables are the same bit for bit on 1, 2 
 3 ranks with droplets cut by a processor boundary and by the periodic faces.
 """
 
+import shutil
+
 import numpy as np
 import pytest
 from scipy.sparse import coo_matrix
@@ -18,7 +20,7 @@ from scipy.spatial import cKDTree
 from dropletcase import (PDX, PERIODIC_DROPS, PL, assert_same_post_processing, periodic_case, periodic_images,
                          run_on_ranks)
 from faults import assert_unchanged, expect_fatal, run_app, snapshot
-from sph4foam.droplets import droplet_key, read_droplet_series, read_droplet_table
+from sph4foam.droplets import droplet_key, read_droplet_series, read_droplet_table, write_droplet_table
 from sph4foam.particles import KIND_FLUID, read_particles
 from sphcase import run
 
@@ -167,3 +169,26 @@ def test_same_on_1_2_3_ranks(ranks):
     assert len([f for f in files if f.suffix == ".h5"]) >= 3
     series = read_droplet_series(ranks[1] / "postProcessing" / "drops" / "0" / "droplets.dat")
     assert np.all(series["nDroplets"] == 6) and np.all(series["nDismissed"] == 0)
+
+
+def test_a_is_cut_by_the_periodic_face_and_a_rank_boundary(ranks, tmp_path):
+    """The 3-rank tables are worth comparing: A's particles lie on the first and the last rank."""
+    case = shutil.copytree(ranks[3], tmp_path / "c")
+    run("sphDecomposePar", case, "-time", "0")
+    t = read_droplet_table(case / "postProcessing" / "drops" / "0" / "droplets_0.h5")
+    x, ids, _, _ = _liquid(case)
+    a = set(t.droplet_ids(_row_of(t, ids, x, np.array([0, 0.075, 0]), 2)))
+    holding = [p for p in range(3)
+               if a & set(read_particles(case / f"processor{p}" / "0" / "particles.hdf")["point_data"]["id"])]
+    assert holding == [0, 2]
+
+
+def test_table_without_wraps_period_reads(tmp_path):
+    """Tables written before wrapsPeriod read as no droplet wrapping."""
+    import h5py
+    path = write_droplet_table(tmp_path / "droplets_0.h5", 0.0, 0, [[1, 2, 3, 4, 5], [7, 8, 9, 10, 11]])
+    assert list(read_droplet_table(path).wraps_period) == [0, 0]
+    with h5py.File(path, "a") as f:
+        del f["wrapsPeriod"]
+    t = read_droplet_table(path)
+    assert len(t) == 2 and list(t.wraps_period) == [0, 0] and t.wraps_period.dtype == np.uint8
