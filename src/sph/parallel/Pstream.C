@@ -57,6 +57,9 @@ void check(int rc, const char* what)
 namespace
 {
 volatile std::sig_atomic_t commitDepth = 0, pendingSignal = 0;
+// set once this rank ends on a fatal error that is being (or has been) reported: mpirun's
+// SIGTERM to the ranks still finishing must not print a second FOAM FATAL
+volatile std::sig_atomic_t endingOnError = 0;
 
 [[noreturn]] void stopOnSignal(int sig)
 {
@@ -75,6 +78,7 @@ volatile std::sig_atomic_t commitDepth = 0, pendingSignal = 0;
 
 void onSignal(int sig)
 {
+    if (endingOnError) ::_exit(1);
     if (commitDepth > 0) { pendingSignal = sig; return; }
     stopOnSignal(sig);
 }
@@ -136,9 +140,15 @@ int Pstream::fatalExit()
     return 1;
 }
 
-void Pstream::fatalErrorEveryRank(const std::string& message, const std::string& function)
+void Pstream::markEveryRankError()
 {
     everyRank_ = true;
+    endingOnError = 1;
+}
+
+void Pstream::fatalErrorEveryRank(const std::string& message, const std::string& function)
+{
+    markEveryRankError();
     fatalError(message, function);
 }
 

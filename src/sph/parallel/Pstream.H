@@ -49,11 +49,15 @@ public:
     //- Call a check whose every error is one that all ranks meet together (its
     //  tests are on data alike on every rank, or reduced): an error it raises is
     //  reported as fatalErrorEveryRank's
+    //- The error under way is one every rank meets: reported once, by the master; from
+    //  here a termination signal (mpirun ending the other ranks) ends the rank silently
+    static void markEveryRankError();
+
     template<class F>
     static void everyRank(F&& check)
     {
         try { check(); }
-        catch (...) { everyRank_ = true; throw; }
+        catch (...) { markEveryRankError(); throw; }
     }
 
     //- While one lives, a termination signal waits until it ends (a commit of
