@@ -143,13 +143,19 @@ polyMesh::polyMesh(const fs::path& caseDir, const std::string& time)
             }
         }
     }
+    // owner and neighbour: a labelList file each; its foamFile stays for the messages
+    const auto readLabelFile = [&](const char* name, fs::path& path, std::vector<label>& list)
     {
-        const foamFile f = foamFile::read(where("owner"));
-        ownerPath = f.path;
+        foamFile f = foamFile::read(where(name));
+        path = f.path;
         f.checkClass({"labelList"});
         std::size_t p = f.body;
-        owner_ = readLabelList(f, p, "owner");
-        expectEnd(f, p, "owner");
+        list = readLabelList(f, p, name);
+        expectEnd(f, p, name);
+        return f;
+    };
+    {
+        const foamFile f = readLabelFile("owner", ownerPath, owner_);
         if (owner_.size() + 1 != faceOffsets_.size())
         {
             fileFatal(f, f.body, "owner", msg() << "The owner list has " << owner_.size() << " entries, but "
@@ -158,12 +164,7 @@ polyMesh::polyMesh(const fs::path& caseDir, const std::string& time)
         }
     }
     {
-        const foamFile f = foamFile::read(where("neighbour"));
-        neighbourPath = f.path;
-        f.checkClass({"labelList"});
-        std::size_t p = f.body;
-        neighbour_ = readLabelList(f, p, "neighbour");
-        expectEnd(f, p, "neighbour");
+        const foamFile f = readLabelFile("neighbour", neighbourPath, neighbour_);
         if (neighbour_.size() > owner_.size())
         {
             fileFatal(f, f.body, "neighbour", msg() << "The neighbour list has " << neighbour_.size()
