@@ -55,13 +55,9 @@ from .compareGeometry import (column_height, floor_front, interface_distance, l1
                               triangulation)
 from .particles import read_particles, particle_series
 
-__all__ = ["match_times", "parse_time_ranges", "projection_dict", "project", "compare_case", "main"]
+__all__ = ["match_times", "projection_dict", "project", "compare_case", "main"]
 
 FUNC = "sphCompare"
-
-
-parse_time_ranges = cli.parse_time_ranges
-_selected = cli.time_selected
 
 
 def match_times(sph: dict[str, float], vof: dict[str, float], tolerance: float = 1e-8) -> list[tuple[str, str]]:
@@ -138,15 +134,15 @@ def compare_case(sph_case, vof_case, phase="water", field=None, ranges=None, lat
     field = field or f"alpha.{phase}"
     if not (vof_case / "constant" / "polyMesh" / "points").is_file():
         raise cli.InputError("no mesh (constant/polyMesh/points)", vof_case, "run blockMesh on the VOF case")
-    vof = {n: t for n, t in time_fields(vof_case, field).items() if _selected(t, ranges)}
+    vof = {n: t for n, t in time_fields(vof_case, field).items() if cli.time_selected(t, ranges)}
     if not vof:
         raise cli.InputError(f"no time directories with {field}", vof_case,
                              "run interFoam first, or check -field, -phase and -time")
     sph_field = f"alpha.{phase}SPH"
     if do_project:
-        sph = {n: t for n, t in sph_times(sph_case, phase).items() if _selected(t, ranges)}
+        sph = {n: t for n, t in sph_times(sph_case, phase).items() if cli.time_selected(t, ranges)}
     else:
-        sph = {n: t for n, t in time_fields(vof_case, sph_field).items() if _selected(t, ranges)}
+        sph = {n: t for n, t in time_fields(vof_case, sph_field).items() if cli.time_selected(t, ranges)}
     pairs = match_times(sph, vof, tolerance)
     if latest and pairs:
         pairs = pairs[-1:]
@@ -222,7 +218,7 @@ def main(argv=None) -> int:
     a = _parser().parse_args(argv)
     if a.tolerance < 0:
         raise cli.InputError(f"-tolerance {a.tolerance:g} is negative", None, "give a tolerance >= 0 s")
-    ranges = parse_time_ranges(a.time) if a.time else None
+    ranges = cli.parse_time_ranges(a.time) if a.time else None
     picture = [p.strip() for p in a.picture.split(",") if p.strip()] if a.picture else None
     rows = compare_case(a.sph, a.vof, a.phase, a.field, ranges, a.latestTime, a.tolerance,
                         not a.noProject, a.out, picture, a.method)

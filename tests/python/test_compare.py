@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 from sph4foam.common.foamfields import patch_types, read_cell_field, write_scalar_field
-from sph4foam.compare import main as compare_main, match_times, parse_time_ranges, projection_dict
+from sph4foam.common.cli import parse_time_ranges
+from sph4foam.compare import main as compare_main, match_times, projection_dict
 from sph4foam.compareGeometry import column_height, curve_distance, floor_front, interface_distance
 from sph4foam.front import cell_geometry
 from sph4foam.common import cli
