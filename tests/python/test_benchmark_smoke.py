@@ -1,10 +1,11 @@
 """Smoke test of bin/sphBenchmark: --quick --no-peer into a temporary directory.
 
 Checks that the command runs, prints one table row per (case, kernel, thread count) of the
-quick set (2D and 3D dam break at the low resolution, quintic and wendlandC2, 1 thread) with
-positive figures, and that its --out CSV agrees with the table. A smoke test only: no timing
-thresholds. It takes about 15 s on the 2-core development machine (4 short sphFoam runs of 6
-steps; under 60 s even with the machine loaded), so it is in the default suite, not marked slow.
+quick set (2D and 3D dam break at the low resolution, quintic and wendlandC2, and the 3D reference
+model, 1 thread) with positive figures, and that its --out CSV agrees with the table; and that
+--compare alternates two builds and prints the speed-up. A smoke test only: no timing thresholds.
+It takes about 25 s on the 2-core development machine (short sphFoam runs of 6 steps; under 90 s
+even with the machine loaded), so it is in the default suite, not marked slow.
 
 The binaries are those of $SPH4FOAM_BUILD, else build-bench/, else build/ (the benchmark's own
 search order); the test is skipped when none is built.
@@ -28,7 +29,7 @@ COLUMNS = ["case", "dim", "fluid", "wall", "kernel", "hByDx", "threads", "steps"
            "us/ps/core", "cpu/ps", "summary", "us/ps(all)", "Mpairs/s", "B/particle"]
 NUMERIC = COLUMNS[2:4] + COLUMNS[5:]
 EXPECTED = {("damBreak2D-20k", "quintic"), ("damBreak2D-20k", "wendlandC2"),
-            ("damBreak3D-31k", "quintic"), ("damBreak3D-31k", "wendlandC2")}
+            ("damBreak3D-31k", "quintic"), ("damBreak3D-31k", "wendlandC2"), ("reference3D-40k", "quintic")}
 
 
 def parse_table(out):
@@ -62,7 +63,7 @@ def test_benchmark_quick(tmp_path):
         for c in NUMERIC:
             assert float(r[c]) > 0, f"{r['case']} {r['kernel']}: {c} = {r[c]}"
         assert r["threads"] == "1"
-        assert r["dim"] == r["case"][8]          # damBreak2D / damBreak3D
+        assert r["dim"] == ("3" if r["case"].startswith("reference3D") else r["case"][8])   # damBreak2D / 3D
         assert float(r["nbrs"]) < 400
 
     with open(csv_path) as f:
@@ -105,3 +106,21 @@ def test_scaling_quick(tmp_path):
     for needle in ("E2 = T(1x1)/(2 T(2x1))", "The machine's ceiling", "Halo at", "Estimate at 2000 ranks",
                    "| damBreak3D-m20 |", "2 x 1"):
         assert needle in out, f"{needle!r} missing:\n{out[-3000:]}"
+
+
+@pytest.mark.skipif(BUILD is None, reason="sphFoam is not built (build-bench/, build/ or $SPH4FOAM_BUILD)")
+def test_benchmark_compare_alternates(tmp_path):
+    """--compare runs the old and the new build in alternation and adds their figures and the speed-up."""
+    csv_path = tmp_path / "results.csv"
+    p = subprocess.run([str(SCRIPT), str(tmp_path / "bench"), "--quick", "--no-peer", "--build", str(BUILD),
+                        "--compare", str(BUILD), "--rounds", "2", "--cases", "damBreak2D", "--kernels",
+                        "wendlandC2", "--out", str(csv_path)],
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+    assert p.returncode == 0, p.stdout[-4000:]
+    runs = [l for l in p.stdout.splitlines() if l.startswith("Running ")]
+    # old, new, old, new
+    assert [("-old" in l.split(":")[0]) for l in runs] == [True, False, True, False], runs
+    (rec,) = list(csv.DictReader(open(csv_path)))
+    assert rec["case"] == "damBreak2D-20k" and rec["rounds"] == "2"
+    assert float(rec["old_us_ps_core"]) > 0 and float(rec["speedup"]) > 0
+    assert float(rec["speedup"]) == pytest.approx(float(rec["old_us_ps_core"]) / float(rec["us_ps_core"]), rel=1e-9)
