@@ -6,6 +6,9 @@
 namespace sph
 {
 
+//- type droplets; in controlDict's functions
+const functionObjectTable::add<droplets> addDroplets("droplets");
+
 droplets::droplets(const word& name, const dictionary& d)
     : functionObject(name, d)
 {

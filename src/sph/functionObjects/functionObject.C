@@ -1,11 +1,5 @@
 #include "functionObject.H"
 #include "error.H"
-#include "droplets.H"
-#include "meshProjection.H"
-#include "openBoundaryFlux.H"
-#include "probes.H"
-#include "volumeProbes.H"
-#include "sliceStatistics.H"
 #include "Pstream.H"
 #include "runTime.H"
 
@@ -94,19 +88,12 @@ std::ofstream functionObject::openStream(const runState& s, const std::string& f
 
 std::vector<word> functionObject::types()
 {
-    return {"openBoundaryFlux", "probes", "volumeProbes", "meshProjection", "droplets", "sliceStatistics"};
+    return functionObjectTable::table().names();
 }
 
 std::unique_ptr<functionObject> functionObject::New(const word& name, const dictionary& d)
 {
-    const word type = d.getWord("type", types());
-    if (type == "openBoundaryFlux") return std::make_unique<openBoundaryFlux>(name, d);
-    if (type == "probes") return std::make_unique<probes>(name, d);
-    if (type == "volumeProbes") return std::make_unique<volumeProbes>(name, d);
-    if (type == "meshProjection") return std::make_unique<meshProjection>(name, d);
-    if (type == "droplets") return std::make_unique<droplets>(name, d);
-    if (type == "sliceStatistics") return std::make_unique<sliceStatistics>(name, d);
-    fatalIOError("Unknown function object type " + type, d.location("type"), d.scopedKey("type"), types());
+    return functionObjectTable::New(d, "type", name, d);
 }
 
 functionObjectList::functionObjectList(const dictionary& controlDict, const std::vector<word>& select)

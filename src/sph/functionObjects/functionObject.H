@@ -4,7 +4,7 @@
 Description
     A function object observes the run: after every time step (in-run) or on
     every written time (sphFoam -postProcess). Each one is selected by 'type'
-    from a registry and writes its data under
+    from functionObjectTable, to which its .C file adds it, and writes its data under
         <case>/postProcessing/<name>/<startTime>/<file>
     as OpenFOAM does: '#' header lines, then one row per write (openBoundaryFlux:
     massFlow.dat, tab-separated; probes and volumeProbes: a file per field in
@@ -78,6 +78,7 @@ Post-processing (sphFoam -postProcess)
 #pragma once
 
 #include "dictionary.H"
+#include "runTimeSelection.H"
 #include "particleFields.H"
 #include "sphModel.H"
 
@@ -156,6 +157,9 @@ protected:
     label nRows_ = 0;
     std::ofstream file_;
 };
+
+//- The types of 'type': each type's .C file adds itself (functionObjectTable::add<T>)
+using functionObjectTable = runTimeSelection<functionObject, const word&, const dictionary&>;
 
 class functionObjectList
 {

@@ -84,6 +84,9 @@ void meshProjection::meanSums::add(const projectionSums& s, scalar time)
 }
 
 
+//- type meshProjection; in controlDict's functions
+const functionObjectTable::add<meshProjection> addMeshProjection("meshProjection");
+
 meshProjection::meshProjection(const word& name, const dictionary& d)
     : functionObject(name, d), dict_(d)
 {

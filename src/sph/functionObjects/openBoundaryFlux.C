@@ -8,6 +8,9 @@
 namespace sph
 {
 
+//- type openBoundaryFlux; in controlDict's functions
+const functionObjectTable::add<openBoundaryFlux> addOpenBoundaryFlux("openBoundaryFlux");
+
 openBoundaryFlux::openBoundaryFlux(const word& name, const dictionary& d)
     : functionObject(name, d)
 {

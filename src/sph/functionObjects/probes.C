@@ -123,6 +123,9 @@ groupedSums accumulate(const runState& s, const std::vector<Vec3>& pts, scalar m
 
 } // namespace
 
+//- type probes; in controlDict's functions
+const functionObjectTable::add<probes> addProbes("probes");
+
 probes::probes(const word& name, const dictionary& d)
     : fieldSampler(name, d)
 {

@@ -10,6 +10,9 @@
 namespace sph
 {
 
+//- type sliceStatistics; in controlDict's functions
+const functionObjectTable::add<sliceStatistics> addSliceStatistics("sliceStatistics");
+
 sliceStatistics::sliceStatistics(const word& name, const dictionary& d)
     : functionObject(name, d), dict_(d)
 {

@@ -68,6 +68,9 @@ bool volumeProbes::region::inside(const Vec3& x) const
     return std::abs(dot(x - point, normal)) < halfThickness;
 }
 
+//- type volumeProbes; in controlDict's functions
+const functionObjectTable::add<volumeProbes> addVolumeProbes("volumeProbes");
+
 volumeProbes::volumeProbes(const word& name, const dictionary& d)
     : fieldSampler(name, d)
 {

@@ -1,4 +1,5 @@
 #include "geometry.H"
+#include "runTimeSelection.H"
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +15,17 @@ constexpr scalar big = 1e300;
 
 //- Coordinates that count: in 2D the z component is dropped
 Vec3 flat(const Vec3& p, int dim) { return dim == 2 ? Vec3(p.x, p.y, 0) : p; }
+
+//- The types of 'type', each added beside its class
+using geometryTable = runTimeSelection<geometry, const dictionary&, int>;
+
+//- A 3D primitive named in a 2D case: fatal, after the primitive's own checks
+void require3D(const dictionary& d, int dim, const std::string& alternatives = "")
+{
+    if (dim == 2)
+        fatalIOError("'" + d.get<word>("type") + "' is a 3D primitive; in 2D use box or sphere (a circle)"
+                     + alternatives, d.location("type"), d.scopedKey("type"));
+}
 
 class boxGeom : public geometry
 {
@@ -44,6 +56,7 @@ public:
     }
     void bounds(Vec3& lo, Vec3& hi) const override { lo = lo_; hi = hi_; if (dim_ == 2) { lo.z = hi.z = 0; } }
 };
+const geometryTable::add<boxGeom> addBox("box");
 
 class sphereGeom : public geometry
 {
@@ -62,13 +75,14 @@ public:
         if (dim_ == 2) { lo.z = hi.z = 0; }
     }
 };
+const geometryTable::add<sphereGeom> addSphere("sphere");
 
 //- Finite cylinder or annulus between point1 and point2 (3D); radial distances
 class annulusGeom : public geometry
 {
     Vec3 a_, axis_; scalar len_, ri_, ro_;
 public:
-    annulusGeom(const dictionary& d, bool annulus)
+    annulusGeom(const dictionary& d, bool annulus, int dim)
     {
         if (annulus) d.checkKeys({"type", "point1", "point2", "innerRadius", "outerRadius", "invert"});
         else d.checkKeys({"type", "point1", "point2", "radius", "invert"});
@@ -82,6 +96,7 @@ public:
         if (!(ro_ > ri_) || ri_ < 0)
             fatalIOError("radii must satisfy 0 <= innerRadius < outerRadius",
                          d.location(annulus ? "outerRadius" : "radius"), d.scope());
+        require3D(d, dim);
     }
     scalar distance(const Vec3& p) const override
     {
@@ -103,6 +118,10 @@ public:
         }
     }
 };
+const geometryTable::add<> addCylinder("cylinder", [](const dictionary& d, int dim) -> std::unique_ptr<geometry>
+{ return std::make_unique<annulusGeom>(d, false, dim); });
+const geometryTable::add<> addAnnulus("annulus", [](const dictionary& d, int dim) -> std::unique_ptr<geometry>
+{ return std::make_unique<annulusGeom>(d, true, dim); });
 
 class halfSpaceGeom : public geometry
 {
@@ -120,6 +139,7 @@ public:
     scalar distance(const Vec3& p) const override { return dot(flat(p - p_, dim_), n_); }
     void bounds(Vec3& lo, Vec3& hi) const override { lo = Vec3(-big, -big, -big); hi = Vec3(big, big, big); }
 };
+const geometryTable::add<halfSpaceGeom> addHalfSpace("halfSpace");
 
 constexpr scalar pi = 3.14159265358979323846;
 
@@ -225,6 +245,7 @@ public:
         if (dim_ == 2) { lo.z = hi.z = 0; }
     }
 };
+const geometryTable::add<perturbedSphereGeom> addPerturbedSphere("perturbedSphere");
 
 //- s < a cos(k t + phase): below a cosine surface. Distance F/|grad F|, F = s - a cos(k t + phase)
 class waveSurfaceGeom : public geometry
@@ -261,6 +282,7 @@ public:
     }
     void bounds(Vec3& lo, Vec3& hi) const override { lo = Vec3(-big, -big, -big); hi = Vec3(big, big, big); }
 };
+const geometryTable::add<waveSurfaceGeom> addWaveSurface("waveSurface");
 
 //- Finite cylinder (3D) of radius R (1 + eps cos(k s + phase)), 0 <= s <= len. Radial
 //  part F/|grad F|, F = rho - R (1 + eps cos(k s + phase)); ends as for the cylinder.
@@ -268,7 +290,7 @@ class perturbedCylinderGeom : public geometry
 {
     Vec3 a_, axis_; scalar len_, R_, k_, eps_, phase_;
 public:
-    explicit perturbedCylinderGeom(const dictionary& d)
+    perturbedCylinderGeom(const dictionary& d, int dim)
     {
         d.checkKeys({"type", "point1", "point2", "radius", "wavelength", "amplitude", "phase", "invert"});
         a_ = d.get<Vec3>("point1");
@@ -280,6 +302,7 @@ public:
         k_ = 2*pi/positive(d, "wavelength");
         eps_ = relativeAmplitude(d);
         phase_ = d.getOrDefault<scalar>("phase", 0);
+        require3D(d, dim, ", or perturbedSphere/waveSurface");
     }
     scalar distance(const Vec3& p) const override
     {
@@ -304,6 +327,7 @@ public:
         }
     }
 };
+const geometryTable::add<perturbedCylinderGeom> addPerturbedCylinder("perturbedCylinder");
 
 class combinationGeom : public geometry
 {
@@ -374,6 +398,12 @@ public:
         }
     }
 };
+const geometryTable::add<> addUnion("union", [](const dictionary& d, int dim) -> std::unique_ptr<geometry>
+{ return std::make_unique<combinationGeom>(d, combinationGeom::op::unite, dim); });
+const geometryTable::add<> addIntersection("intersection", [](const dictionary& d, int dim) -> std::unique_ptr<geometry>
+{ return std::make_unique<combinationGeom>(d, combinationGeom::op::intersect, dim); });
+const geometryTable::add<> addDifference("difference", [](const dictionary& d, int dim) -> std::unique_ptr<geometry>
+{ return std::make_unique<combinationGeom>(d, combinationGeom::op::subtract, dim); });
 
 class invertedGeom : public geometry
 {
@@ -388,9 +418,7 @@ public:
 
 const std::vector<std::string>& geometry::typeNames()
 {
-    static const std::vector<std::string> names{
-        "annulus", "box", "cylinder", "difference", "halfSpace", "intersection",
-        "perturbedCylinder", "perturbedSphere", "sphere", "union", "waveSurface"};
+    static const std::vector<std::string> names = geometryTable::table().names();
     return names;
 }
 
@@ -401,23 +429,7 @@ std::unique_ptr<geometry> geometry::inverted(std::unique_ptr<geometry> g)
 
 std::unique_ptr<geometry> geometry::New(const dictionary& d, int dim)
 {
-    const word type = d.getWord("type", typeNames());
-    std::unique_ptr<geometry> g;
-    if (type == "box") g = std::make_unique<boxGeom>(d, dim);
-    else if (type == "sphere") g = std::make_unique<sphereGeom>(d, dim);
-    else if (type == "cylinder") g = std::make_unique<annulusGeom>(d, false);
-    else if (type == "annulus") g = std::make_unique<annulusGeom>(d, true);
-    else if (type == "halfSpace") g = std::make_unique<halfSpaceGeom>(d, dim);
-    else if (type == "perturbedSphere") g = std::make_unique<perturbedSphereGeom>(d, dim);
-    else if (type == "waveSurface") g = std::make_unique<waveSurfaceGeom>(d, dim);
-    else if (type == "perturbedCylinder") g = std::make_unique<perturbedCylinderGeom>(d);
-    else if (type == "union") g = std::make_unique<combinationGeom>(d, combinationGeom::op::unite, dim);
-    else if (type == "intersection") g = std::make_unique<combinationGeom>(d, combinationGeom::op::intersect, dim);
-    else g = std::make_unique<combinationGeom>(d, combinationGeom::op::subtract, dim);
-    if ((type == "cylinder" || type == "annulus" || type == "perturbedCylinder") && dim == 2)
-        fatalIOError("'" + type + "' is a 3D primitive; in 2D use box or sphere (a circle)"
-                     + std::string(type == "perturbedCylinder" ? ", or perturbedSphere/waveSurface" : ""),
-                     d.location("type"), d.scopedKey("type"));
+    auto g = geometryTable::New(d, "type", d, dim);
     if (d.getOrDefault<bool>("invert", false)) g = std::make_unique<invertedGeom>(std::move(g));
     return g;
 }
