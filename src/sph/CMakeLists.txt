@@ -11,6 +11,7 @@ add_library(sphModels SHARED
     neighbours/cellList.C
     neighbours/cellListHalo.C
     solver/sphModel.C
+    solver/modelOptions.C
     solver/sphSolver.C
     io/vtkhdfIO.C
     io/vtpIO.C

@@ -1,7 +1,9 @@
 #include "sphModel.H"
+#include "modelOptions.H"
 
 #include <cmath>
 #include <iomanip>
+#include <optional>
 
 namespace sph
 {
@@ -93,7 +95,7 @@ void readSigmaTable(const dictionary& d, sphModel& model)
 void readSurfaceTension(const dictionary& st, sphModel& model)
 {
     st.checkKeys({"model", "sigma", "threshold", "normalSmoothing", "curvature"});
-    model.surfaceTension.on = st.getWord("model", {"none", "CSF"}, "CSF") == "CSF";
+    model.surfaceTension.on = modelOptions::surfaceTensions().select(st, "model", "CSF").value;
     if (!model.surfaceTension.on) return;
     if (model.mode != "multiphase")
         fatalIOError("surface tension needs two phases: the multiphase model (model multiphase)",
@@ -101,8 +103,7 @@ void readSurfaceTension(const dictionary& st, sphModel& model)
     readSigmaTable(st, model);
     model.surfaceTension.threshold = st.getOrDefault<scalar>("threshold", 0.01);
     model.surfaceTension.normalSmoothing = st.getOrDefault<int>("normalSmoothing", 2);
-    model.surfaceTension.correctedCurvature =
-        st.getWord("curvature", {"corrected", "reproducing"}, "corrected") == "corrected";
+    model.surfaceTension.correctedCurvature = modelOptions::curvatures().select(st, "curvature", "corrected").value;
     if (model.surfaceTension.normalSmoothing < 0 || model.surfaceTension.normalSmoothing > 4)
         fatalIOError("normalSmoothing must be 0 ... 4", st.location("normalSmoothing"), st.scopedKey("normalSmoothing"));
     if (!(model.surfaceTension.threshold > 0))
@@ -146,10 +147,9 @@ void readSetupGeometry(const dictionary& setup, sphModel& model)
             w.checkKeys({"boundary", "geometry", "side", "layers"});
             wallPatch patch;
             patch.name = name;
-            patch.type = w.getWord("boundary", {"noSlip", "freeSlip"}, "noSlip") == "noSlip"
-                       ? wallBoundary::noSlip : wallBoundary::freeSlip;
+            patch.type = modelOptions::wallBoundaries().select(w, "boundary", "noSlip").value;
             auto g = geometry::New(w.subDict("geometry"), model.dim);
-            if (w.getWord("side", {"inside", "outside"}, "inside") == "outside")
+            if (modelOptions::wallSides().select(w, "side", "inside").value)
                 g = geometry::inverted(std::move(g));
             patch.solid = std::move(g);
             model.walls.push_back(std::move(patch));
@@ -167,19 +167,19 @@ sphModel sphModel::read(const fs::path& caseDir)
     if (const dictionary* ps = schemes.findDict("particleShifting"))
     {
         ps->checkKeys({"type", "coefficient", "maxShift"});
-        model.shifting.on = ps->getWord("type", {"none", "Skillen"}, "none") == "Skillen";
+        model.shifting.on = modelOptions::shifting().select(*ps, "type", "none").value;
         model.shifting.coefficient = ps->getOrDefault<scalar>("coefficient", model.shifting.coefficient);
         model.shifting.maxShift = ps->getOrDefault<scalar>("maxShift", model.shifting.maxShift);
         if (!(model.shifting.coefficient > 0) || !(model.shifting.maxShift > 0 && model.shifting.maxShift <= 0.5))
             fatalIOError("particleShifting needs coefficient > 0 and 0 < maxShift <= 0.5 (a fraction of dx per step)",
                          ps->location(), ps->scope());
     }
-    word leavingDomain;     // the default follows from the open boundaries, read last
+    std::optional<bool> removeLeaving;     // the default follows from the open boundaries, read last
     if (const dictionary* bu = schemes.findDict("blowUp"))
     {
         bu->checkKeys({"maxMach", "deltaTCollapse", "maxStrandedFraction", "leavingDomain"});
         if (bu->found("leavingDomain"))
-            leavingDomain = bu->getWord("leavingDomain", {"stop", "remove"}, "stop");
+            removeLeaving = modelOptions::leavingDomain().select(*bu, "leavingDomain").value;
         model.blowUp.maxMach = bu->getOrDefault<scalar>("maxMach", model.blowUp.maxMach);
         model.blowUp.deltaTCollapse = bu->getOrDefault<scalar>("deltaTCollapse", model.blowUp.deltaTCollapse);
         model.blowUp.maxStrandedFraction =
@@ -191,12 +191,11 @@ sphModel sphModel::read(const fs::path& caseDir)
             fatalIOError("blowUp needs maxMach > 0 and 0 < deltaTCollapse < 1", bu->location(), bu->scope());
     }
     {
-        const word k = schemes.getWord("kernel", kernelNames(), "quintic");
-        model.kernel = kernelTypeFromName(k);
+        model.kernel = modelOptions::kernels().select(schemes, "kernel", "quintic").value;
         model.hByDx = schemes.getOrDefault<scalar>("hByDx", 1.0);
         if (!(model.hByDx > 0))
             fatalIOError("hByDx must be positive", schemes.location("hByDx"), schemes.scopedKey("hByDx"));
-        schemes.getWord("timeIntegration", {"predictorCorrector"}, "predictorCorrector");
+        modelOptions::timeIntegrations().select(schemes, "timeIntegration", "predictorCorrector");
         if (const dictionary* ts = schemes.findDict("timeStep"))
         {
             ts->checkKeys({"C1", "C2", "C3", "C4", "maxDeltaT"});
@@ -221,31 +220,29 @@ sphModel sphModel::read(const fs::path& caseDir)
             fatalIOError("no phases listed", phases.location("phases"), phases.scopedKey("phases"));
         for (const word& n : names) allowed.push_back(n);
         phases.checkKeys(allowed);
-        model.mode = phases.getWord("model", {"multiphase", "freeSurface"});
+        model.mode = modelOptions::modes().select(phases, "model").value;
         // multiphase: summation (the paper's Eq. 6) unless continuity is asked for (large
         // density ratios: see sphModel.H); freeSurface: continuity only
-        const word dens = phases.getWord("density", {"summation", "continuity"},
-                                         model.mode == "freeSurface" ? "continuity" : "summation");
-        if (model.mode == "freeSurface" && dens == "summation")
+        const densityMode dens = modelOptions::densities().select(phases, "density",
+                                         model.mode == "freeSurface" ? "continuity" : "summation").value;
+        if (model.mode == "freeSurface" && dens == densityMode::summation)
             fatalIOError("the freeSurface model integrates the continuity equation (summation under-estimates "
                          "the density at a free surface); remove 'density summation' or use model multiphase",
                          phases.location("density"), phases.scopedKey("density"), {"continuity"});
-        model.density = dens == "continuity" ? densityMode::continuity : densityMode::summation;
+        model.density = dens;
         if (model.mode == "freeSurface" && model.shifting.on)
             fatalError("particleShifting (system/sphSchemes) needs a filled domain: at a free surface grad C is "
                        "large and would push the particles out. Use 'type none' with model freeSurface", "sphModel");
-        model.viscosity = phases.getWord("viscosity", {"cleary", "none"}, "cleary") == "cleary";
-        model.pressureForce = phases.getWord("pressureForce", {"paper", "HuAdams"}, "paper");
-        model.interfaceBlending = phases.getWord("interfacePressure", {"none", "blended"}, "none") == "blended";
-        model.clearyCoefficient = phases.getWord("clearyCoefficient", {"continuum", "lattice"}, "lattice");
+        model.viscosity = modelOptions::viscosities().select(phases, "viscosity", "cleary").value;
+        model.pressureForce = modelOptions::pressureForces().select(phases, "pressureForce", "paper").value;
+        model.interfaceBlending = modelOptions::interfacePressures().select(phases, "interfacePressure", "none").value;
+        model.clearyCoefficient = modelOptions::clearyCoefficients().select(phases, "clearyCoefficient", "lattice").value;
         for (const word& n : names)
             model.phases.push_back(readPhase(phases.subDict(n), n));
         if (const dictionary* dd = phases.findDict("densityDiffusion"))
         {
             dd->checkKeys({"type", "delta"});
-            const word t = dd->getWord("type", {"none", "MolteniColagrossi", "Fourtakas"});
-            model.diffusion = t == "none" ? densityDiffusion::none
-                            : (t == "Fourtakas" ? densityDiffusion::fourtakas : densityDiffusion::molteniColagrossi);
+            model.diffusion = modelOptions::densityDiffusions().select(*dd, "type").value;
             model.delta = dd->getOrDefault<scalar>("delta", 0.1);
             if (model.density != densityMode::continuity && model.diffusion != densityDiffusion::none)
                 fatalIOError("densityDiffusion applies to the continuity equation only (this case sums the "
@@ -284,7 +281,7 @@ sphModel sphModel::read(const fs::path& caseDir)
     model.openBoundaries = readOpenBoundaries(setup, model, caseDir);
     bool hasOutlet = false;
     for (const auto& ob : model.openBoundaries) hasOutlet = hasOutlet || !ob.isInlet();
-    model.blowUp.removeLeaving = leavingDomain.empty() ? hasOutlet : leavingDomain == "remove";
+    model.blowUp.removeLeaving = removeLeaving.value_or(hasOutlet);
     return model;
 }
 
@@ -324,30 +321,22 @@ void sphModel::report(std::ostream& os) const
        << "    kernel            " << kname << " (hByDx " << hByDx << ", h " << h
        << ", support radius " << R << ")\n"
        << "    model             " << mode << "\n"
-       << "    density           "
-       << (density == densityMode::summation ? "summation (Eq. 6)" : "continuity equation") << "\n";
+       << "    density           " << describe(modelOptions::densities(), density) << "\n";
     if (density == densityMode::continuity)
-        os << "    densityDiffusion  "
-           << (diffusion == densityDiffusion::none ? "none"
-               : diffusion == densityDiffusion::fourtakas ? "Fourtakas (delta-SPH with hydrostatic correction)"
-                                                          : "MolteniColagrossi (delta-SPH)")
+        os << "    densityDiffusion  " << describe(modelOptions::densityDiffusions(), diffusion)
            << ", delta " << delta << "\n";
-    os << "    pressure force    " << (pressureForce == "HuAdams"
-                                     ? "-(V_a^2 + V_b^2) (rho_b p_a + rho_a p_b)/(rho_a + rho_b) grad W (Hu and Adams 2006)"
-                                     : "-V_a V_b (p_a + p_b) grad W (Eq. 8a)") << "\n"
-       << "    interface         " << (interfaceBlending ? "pressure blended in the 3h band (Eq. 16)" : "no blending") << "\n"
+    os << "    pressure force    " << describe(modelOptions::pressureForces(), pressureForce) << "\n"
+       << "    interface         " << describe(modelOptions::interfacePressures(), interfaceBlending) << "\n"
        << "    surface tension   "
-       << (!surfaceTension.on ? "none"
-           : surfaceTension.correctedCurvature
-               ? "CSF, colour gradient (Adami, Hu and Adams 2010), curvature by the corrected divergence"
-               : "CSF, colour gradient and reproducing-divergence curvature (Adami, Hu and Adams 2010, Eq. 20)")
+       << (surfaceTension.on ? describe(modelOptions::curvatures(), surfaceTension.correctedCurvature)
+                             : describe(modelOptions::surfaceTensions(), false))
        << "\n";
     if (surfaceTension.on)
         for (std::size_t i = 0; i < phases.size(); ++i)
             for (std::size_t j = i + 1; j < phases.size(); ++j)
                 os << "        sigma (" << phases[i].name << " " << phases[j].name << ") "
                    << surfaceTension.sigma[i][j] << "\n";
-    os << "    viscosity         " << (viscosity ? "Cleary (Eq. 8b, 9)" : "none");
+    os << "    viscosity         " << describe(modelOptions::viscosities(), viscosity);
     if (viscosity)
     {
         const scalar Klat = -2/latticeShearMoment(kernel, dim, hByDx, 0.1);
@@ -359,8 +348,7 @@ void sphModel::report(std::ostream& os) const
        << "    time step         C1 " << this->dt.C1 << "  C2 " << this->dt.C2 << "  C3 " << this->dt.C3
        << "  C4 " << this->dt.C4 << "  maxDeltaT " << this->dt.maxDeltaT << "\n"
        << "    blow-up checks    Mach > " << blowUp.maxMach << ", time step below " << blowUp.deltaTCollapse
-       << " x its first value, NaN, " << (blowUp.removeLeaving ? "particles leaving the domain removed (leavingDomain remove)"
-                                                               : "a particle leaving the domain (leavingDomain stop)")
+       << " x its first value, NaN, " << describe(modelOptions::leavingDomain(), blowUp.removeLeaving)
        << (phases.size() > 1 ? ", more than " + std::to_string(blowUp.maxStrandedFraction) + " of a phase stranded in another"
                              : std::string()) << "\n"
        << "    particle shifting " << (shifting.on ? "Skillen (dr = -" + std::to_string(shifting.coefficient)
@@ -380,7 +368,7 @@ void sphModel::report(std::ostream& os) const
     os << "\n    walls             " << walls.size() << "\n";
     for (const auto& w : walls)
         os << "        " << std::left << std::setw(12) << w.name << std::right << " "
-           << (w.type == wallBoundary::noSlip ? "noSlip" : "freeSlip") << "\n";
+           << choiceOf(modelOptions::wallBoundaries(), w.type).first << "\n";
     if (!openBoundaries.empty())
     {
         os << "    open boundaries   " << openBoundaries.size() << "\n";
