@@ -12,16 +12,21 @@ add_library(sphModels SHARED
     neighbours/cellListHalo.C
     solver/sphModel.C
     solver/modelOptions.C
+    solver/startState.C
+    solver/runLog.C
+    solver/timeWriter.C
     solver/sphSolver.C
     io/vtkhdfIO.C
     io/vtpIO.C
     io/timeDirectory.C
     io/restartChecks.C
     timeIntegration/runTime.C
+    timeIntegration/stepSize.C
     setup/latticeFill.C
     functionObjects/functionObject.C
     functionObjects/openBoundaryFlux.C
     functionObjects/postProcessOptions.C
+    functionObjects/postProcessRun.C
     functionObjects/probeFields.C
     functionObjects/probes.C
     functionObjects/volumeProbes.C
@@ -34,6 +39,7 @@ add_library(sphModels SHARED
     functionObjects/droplets.C
     functionObjects/sliceStatistics.C
     parallel/decomposition.C
+    parallel/loadBalancer.C
     parallel/timeSelection.C
     parallel/Pstream.C
 )
