@@ -105,6 +105,10 @@ Description
 
     system/sphSetParticlesDict: dimension, dx, domain and walls (see setup/).
 
+    The keywords of each option and what each selects (and how the log names
+    it) are the tables of modelOptions.H: a new member of a family adds an
+    entry there.
+
     | entry (phase)  | description                                  | default |
     | rho0           | reference density [kg/m3]                    | -       |
     | nu             | kinematic viscosity [m2/s]                   | -       |
