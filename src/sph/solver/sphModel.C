@@ -223,13 +223,12 @@ sphModel sphModel::read(const fs::path& caseDir)
         model.mode = modelOptions::modes().select(phases, "model").value;
         // multiphase: summation (the paper's Eq. 6) unless continuity is asked for (large
         // density ratios: see sphModel.H); freeSurface: continuity only
-        const densityMode dens = modelOptions::densities().select(phases, "density",
-                                         model.mode == "freeSurface" ? "continuity" : "summation").value;
-        if (model.mode == "freeSurface" && dens == densityMode::summation)
+        model.density = modelOptions::densities().select(phases, "density",
+                                                         model.mode == "freeSurface" ? "continuity" : "summation").value;
+        if (model.mode == "freeSurface" && model.density == densityMode::summation)
             fatalIOError("the freeSurface model integrates the continuity equation (summation under-estimates "
                          "the density at a free surface); remove 'density summation' or use model multiphase",
                          phases.location("density"), phases.scopedKey("density"), {"continuity"});
-        model.density = dens;
         if (model.mode == "freeSurface" && model.shifting.on)
             fatalError("particleShifting (system/sphSchemes) needs a filled domain: at a free surface grad C is "
                        "large and would push the particles out. Use 'type none' with model freeSurface", "sphModel");
