@@ -142,9 +142,13 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
     const scalar dx = model.dx;
     const Vec3 origin = setup.getOrDefault<Vec3>("origin", Vec3());
 
-    // walls: thickness from 'layers'
+    // walls: thickness from 'layers', by default the support R itself. Fluid stays in front of
+    // the surface, so a wall site deeper than R never has a fluid neighbour: a shell R deep holds
+    // every site that does, whatever the lattice's offset from the surface. On a lattice with the
+    // surface half-way between sites ((k - 1/2) dx deep) that is ceil(R/dx + 1/2) - 1 layers: 3 for
+    // R = 3.46 dx (wendlandC2 in 3D), where whole layers ceil(R/dx) = 4 put one layer out of reach.
     std::vector<wallRegion> walls;
-    const scalar supportLayers = std::ceil(model.R/dx - 1e-9);
+    const scalar supportLayers = std::ceil(model.R/dx + 0.5 - 1e-9) - 1;
     // derived from dx and hByDx, so a bad value names them, not a 'layers' the case lacks
     if (!(supportLayers >= 1 && supportLayers < 1e6))
         fatalIOError(msg() << "the kernel support R = " << model.R << " is " << model.R/dx
@@ -154,7 +158,8 @@ void fillLattice(const fs::path& caseDir, const sphModel& model, particleFields&
     for (const auto& w : model.walls)
     {
         const dictionary& wd = setup.subDict("walls").subDict(w.name);
-        const int layers = wd.getOrDefault<int>("layers", defaultLayers);
+        if (!wd.found("layers")) { walls.push_back({&w, model.R}); continue; }
+        const int layers = wd.get<int>("layers");
         if (layers < 1)
             fatalIOError("layers must be at least 1", wd.location("layers"), wd.scopedKey("layers"));
         if (layers < defaultLayers)

@@ -5,7 +5,7 @@ Description
     Lattice points origin + (i + 1/2) dx (each direction) inside the domain box
     are given, in order:
       1. to a wall, if inside its solid within 'layers' dx of its surface
-         (default: enough layers to cover the kernel support);
+         (default: the kernel support R deep, every site a fluid particle can reach);
       2. to the first fluid region (in dictionary order) that contains them and
          is not inside any wall;
       3. inside an open boundary's buffer (inlet: its phase; outlet: the fluid
