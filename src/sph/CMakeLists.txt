@@ -12,6 +12,20 @@ add_library(sphModels SHARED
     neighbours/cellListHalo.C
     solver/sphModel.C
     solver/sphSolver.C
+    solver/diagnostics.C
+    solver/orderedSums.C
+    passes/passDeclaration.C
+    density/densityPass.C
+    forces/momentumPass.C
+    forces/particleShifting.C
+    interface/colourGradient.C
+    interface/normalSmoothing.C
+    interface/curvature.C
+    boundaries/walls/wallPass.C
+    boundaries/openBoundaries/openBoundaryBuffers.C
+    boundaries/openBoundaries/bufferPass.C
+    boundaries/openBoundaries/openBoundaryEvents.C
+    timeIntegration/timeStepControl.C
     io/vtkhdfIO.C
     io/vtpIO.C
     io/timeDirectory.C
@@ -44,6 +58,11 @@ target_include_directories(sphModels PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/neighbours
     ${CMAKE_CURRENT_SOURCE_DIR}/forces
     ${CMAKE_CURRENT_SOURCE_DIR}/boundaries
+    ${CMAKE_CURRENT_SOURCE_DIR}/boundaries/walls
+    ${CMAKE_CURRENT_SOURCE_DIR}/boundaries/openBoundaries
+    ${CMAKE_CURRENT_SOURCE_DIR}/passes
+    ${CMAKE_CURRENT_SOURCE_DIR}/density
+    ${CMAKE_CURRENT_SOURCE_DIR}/interface
     ${CMAKE_CURRENT_SOURCE_DIR}/solver
     ${CMAKE_CURRENT_SOURCE_DIR}/io
     ${CMAKE_CURRENT_SOURCE_DIR}/timeIntegration

@@ -1,0 +1,49 @@
+/*---------------------------------------------------------------------------*\
+  sph4foam: what a term of the momentum pass sees, and the contract of the
+  term families (one small struct per member, in its own header beside this).
+
+Description
+    The momentum pass (momentumPass.C) sums, for a fluid particle a over its
+    list (fluid neighbours, then walls; seg = fluidSegment or wallSegment at
+    compile time), per pair:
+        s   = Pressure::coefficient<seg>(o, B, VaVb, F, c)
+        Viscosity::add<seg>(s, o, B, VaVb, uabr, r2, F, c)
+        f  += s r_ab;  shifting's grad C (particleShifting.H)
+        DensityRate::add<seg>(dr, o, B, uabr, dx, dy, dz, F, c)
+    with o the owner (its packed state A and per-owner constants), B the
+    neighbour's packed state, F grad W's factor, uabr = u_ab . r_ab. The
+    members are selected once per evaluation (selectMomentumTerms) and the loop
+    is compiled for the combination: adding a member adds a header and one
+    line in the selection, not a branch in the loop.
+\*---------------------------------------------------------------------------*/
+#pragma once
+
+#include "pairTerms.H"
+#include "taitEoS.H"
+
+namespace sph
+{
+
+//- What the force loop reads of a neighbour, packed (one or two cache lines per
+//  neighbour instead of one per field); for walls nu holds 1 for no-slip and 0
+//  for free-slip
+struct packedState { scalar x, y, z, ux, uy, uz, p, V, rho, nu, dist, phase; };
+
+//- The pass's constants
+struct momentumConstants
+{
+    scalar inv3h;           // 1/(3h): the blending band
+    scalar Kv, eta2;        // Cleary's K and the regularisation (0.01 h^2)
+    Vec3 g;
+};
+
+//- The owner a: its packed state and what depends on it only
+struct momentumOwner
+{
+    packedState A;
+    const taitEoS* eos;     // a's phase
+    scalar diffCoeff;       // 2 delta h c0 of a's phase
+    scalar muWall;          // rho_a nu_a: the dynamic viscosity against a no-slip wall
+};
+
+} // namespace sph
