@@ -1,7 +1,17 @@
-// sph4foam: the momentum pass (momentumPass.H): the packed neighbour state and
-// the force loop.
+// sph4foam: the momentum pass (momentumPass.H): the packed neighbour state, the
+// model's terms, and the loop over the pairs on the pair-loop engine.
 #include "momentumPass.H"
+#include "csf.H"
+#include "pairLoop.H"
+#include "particleShifting.H"
 #include "passInstances.H"
+#include "terms/clearyViscosity.H"
+#include "terms/continuityRate.H"
+#include "terms/deltaSPH.H"
+#include "terms/pressureBlended.H"
+#include "terms/pressureHuAdams.H"
+#include "terms/pressurePaper.H"
+
 
 namespace sph
 {
@@ -9,104 +19,96 @@ namespace sph
 namespace
 {
 
-template<int D>
-void forceLoop(const cellList& cells, particleFields& P, const sphModel& model, const interfaceFields& iface,
-               momentumState& out)
+struct ownerSums
 {
-    const bool blending = model.interfaceBlending;
-    const scalar inv3h = 1/(3*model.h);
-    out.nearWall.assign(P.nOwned, 0);
-    out.stranded.assign(P.nOwned, 0);
-    const bool visc = model.viscosity;
-    const bool continuity = model.density == densityMode::continuity;
-    const bool diffusion = continuity && model.diffusion != densityDiffusion::none;
-    const bool fourtakas = model.diffusion == densityDiffusion::fourtakas;
-    // a model filled in code may leave K unset: the paper's continuum value then
-    const scalar Kv = model.clearyK > 0 ? model.clearyK : pairTerms::clearyK(D);
-    const scalar eta2 = 0.01*model.h*model.h;
-    const Vec3 g = model.g;
-    const bool huAdams = model.pressureForce == "HuAdams";
-    const bool surfaceTension = model.surfaceTension.on;
-    const scalar diffBase = 2*model.delta*model.h;
-    const bool shifting = model.shifting.on;
-    if (shifting) out.gradC.assign(3*P.nOwned, 0);
+    momentumOwner o;
+    scalar fx = 0, fy = 0, fz = 0, dr = 0;
+    shiftingGradient shift;
+    label sameFluid = 0;
+};
+
+//- The model's members, as hoisted run-time choices: the loop below branches on
+//  them per pair as the loop before the families did (a loop compiled per
+//  combination rounds differently: the compiler fuses other products into FMAs)
+struct momentumSelection
+{
+    bool huAdams, blending, viscous, continuity, diffusion;
+    deltaSPH diffusionTerm;
+    bool shifting, surfaceTension;
+
+    explicit momentumSelection(const sphModel& model)
+        : huAdams(model.pressureForce == "HuAdams"), blending(model.interfaceBlending),
+          viscous(model.viscosity), continuity(model.density == densityMode::continuity),
+          diffusion(continuity && model.diffusion != densityDiffusion::none),
+          diffusionTerm{model.diffusion == densityDiffusion::fourtakas},
+          shifting(model.shifting.on), surfaceTension(model.surfaceTension.on)
+    {}
+};
+
+template<int D>
+void momentumLoop(const cellList& cells, particleFields& P, const sphModel& model, const interfaceFields& iface,
+                  momentumState& out)
+{
     const packedState* __restrict pk = out.pack.data();
-    const std::size_t n = P.nOwned;
-
-    // dynamic: walls and fluid differ in cost; each particle's sum is its own, so the
+    // a model filled in code may leave K unset: the paper's continuum value then
+    const momentumConstants c{1/(3*model.h), model.clearyK > 0 ? model.clearyK : pairTerms::clearyK(D),
+                              0.01*model.h*model.h, model.g};
+    const scalar diffBase = 2*model.delta*model.h;
+    const momentumSelection sel(model);
+    const Vec3 g = model.g;
+    // dynamic: particles differ in cost; each particle's sum is its own, so the
     // result does not depend on the schedule
-    #pragma omp parallel for schedule(dynamic, 256)
-    for (std::size_t a = 0; a < n; ++a)
-    {
-        if (P.kind[a] != std::int32_t(particleKind::fluid)) continue;
-        const packedState A = pk[a];
-        const taitEoS& eos = model.phases[P.phase[a]].eos;
-        const scalar diffCoeff = diffBase*eos.c;
-        const std::uint32_t* nb = cells.begin(a);
-        const scalar* Fv = cells.values(a);
-        const std::size_t m = std::size_t(cells.end(a) - nb), mF = cells.nFluidNeighbours(a);
-        scalar fx = 0, fy = 0, fz = 0, dr = 0, cx = 0, cy = 0, cz = 0;
-        label sameFluid = 0;
-
-        // One body for both segments of a's list, each branch-free: the fluid
-        // neighbours (pressure, viscosity, continuity, density diffusion), then the
-        // walls (pressure, no-slip viscosity with B.nu = 1 no-slip / 0 free-slip,
-        // continuity).
-        const scalar muWall = A.rho*A.nu;
-        auto segment = [&](std::size_t j0, std::size_t j1, auto fluidTag)
+    forEachPair<D>(cells, P, loopOptions{owners::fluid, listSegment::allNeighbours, true, 256},
+        packedPositions<packedState>(pk), allOwners{},
+        [&](std::size_t a)
         {
-            constexpr bool fluidB = decltype(fluidTag)::value;
-            for (std::size_t j = j0; j < j1; ++j)
+            ownerSums s;
+            s.o.A = pk[a];
+            s.o.eos = &model.phases[P.phase[a]].eos;
+            s.o.diffCoeff = diffBase*s.o.eos->c;
+            s.o.muWall = s.o.A.rho*s.o.A.nu;
+            return s;
+        },
+        [&](ownerSums& s, std::size_t, const neighbour& nb, auto seg)
+        {
+            // fluid neighbours: pressure, viscosity, continuity, density diffusion;
+            // walls: pressure, no-slip viscosity (B.nu = 1 no-slip, 0 free-slip), continuity
+            using Seg = decltype(seg);
+            const packedState& A = s.o.A;
+            const packedState& B = pk[nb.b];
+            const scalar F = nb.value, dx = nb.dx, dy = nb.dy, dz = nb.dz;
+            const scalar VaVb = A.V*B.V;
+            scalar f = sel.huAdams ? pressureHuAdams::coefficient<Seg>(s.o, B, VaVb, F, c)
+                     : (Seg::value && sel.blending) ? pressureBlended::coefficient<Seg>(s.o, B, VaVb, F, c)
+                     : pressurePaper::coefficient<Seg>(s.o, B, VaVb, F, c);
+            const scalar uabr = (A.ux - B.ux)*dx + (A.uy - B.uy)*dy + (D == 3 ? (A.uz - B.uz)*dz : scalar(0));
+            if (sel.viscous) f += clearyViscosity::coefficient<Seg>(s.o, B, VaVb, uabr, nb.r2, F, c);
+            s.fx += f*dx; s.fy += f*dy; s.fz += f*dz;
+            if (sel.shifting) s.shift.add(B.V, F, dx, dy, dz);
+            if (Seg::value) s.sameFluid += B.phase == A.phase;
+            if (sel.continuity)
             {
-                const packedState& B = pk[nb[j]];
-                const scalar F = Fv[j];
-                const scalar dx = A.x - B.x, dy = A.y - B.y, dz = D == 3 ? A.z - B.z : scalar(0);
-                const scalar r2 = dx*dx + dy*dy + dz*dz;
-                const scalar VaVb = A.V*B.V;
-                scalar s = huAdams ? pairTerms::pressureHuAdams(A.V, B.V, A.rho, B.rho, A.p, B.p, F)
-                         : (fluidB && blending)
-                               ? pairTerms::pressureBlended(VaVb, A.p, B.p, A.dist, B.dist, inv3h, F)
-                               : pairTerms::pressure(VaVb, A.p, B.p, F);
-                const scalar uabr = (A.ux - B.ux)*dx + (A.uy - B.uy)*dy + (D == 3 ? (A.uz - B.uz)*dz : scalar(0));
-                if (visc)
-                {
-                    const scalar mu = fluidB ? pairTerms::meanViscosity(A.rho, B.rho, A.nu, B.nu) : muWall*B.nu;
-                    s += pairTerms::viscous(Kv, VaVb, mu, uabr, r2, eta2, F);
-                }
-                fx += s*dx; fy += s*dy; fz += s*dz;
-                if (shifting) { const scalar c = B.V*F; cx += c*dx; cy += c*dy; cz += c*dz; }
-                if (fluidB) sameFluid += B.phase == A.phase;
-                if (continuity)
-                {
-                    dr += pairTerms::continuity(A.rho, B.V, uabr, F);
-                    // delta-SPH within a phase only: across an interface the density jump is physical
-                    if (fluidB && diffusion && B.phase == A.phase)
-                    {
-                        scalar drho = B.rho - A.rho;
-                        // hydrostatic density difference between b and a: p_b - p_a = rho0 g.(r_b - r_a)
-                        if (fourtakas) drho -= eos.hydrostaticDensityDifference(-eos.rho0*(g.x*dx + g.y*dy + g.z*dz));
-                        dr += pairTerms::densityDiffusion(diffCoeff, B.V, drho, F);
-                    }
-                }
+                continuityRate::add<Seg>(s.dr, s.o, B, uabr, F);
+                if (Seg::value && sel.diffusion) sel.diffusionTerm.add<Seg>(s.dr, s.o, B, dx, dy, dz, F, c);
             }
-        };
-        segment(0, mF, std::true_type{});
-        segment(mF, m, std::false_type{});
-        const scalar invM = 1/P.m[a];
-        scalar stx = 0, sty = 0, stz = 0;   // surface tension: sigma kappa grad c / rho
-        if (surfaceTension)
+        },
+        [&](std::size_t a, const ownerSums& s)
         {
-            const scalar f = iface.sigma[a]*iface.kappa[a]/A.rho;
-            stx = f*iface.gcx[a]; sty = f*iface.gcy[a]; stz = f*iface.gcz[a];
-        }
-        P.ax[a] = fx*invM + g.x + stx;
-        P.ay[a] = fy*invM + g.y + sty;
-        P.az[a] = D == 3 ? fz*invM + g.z + stz : scalar(0);
-        P.drho[a] = continuity ? dr : 0;
-        out.nearWall[a] = m > mF;
-        out.stranded[a] = mF > 0 && sameFluid == 0;
-        if (shifting) { out.gradC[3*a] = cx; out.gradC[3*a + 1] = cy; out.gradC[3*a + 2] = cz; }
-    }
+            const scalar invM = 1/P.m[a];
+            Vec3 st;            // surface tension: sigma kappa grad c / rho
+            if (sel.surfaceTension) st = csfAcceleration(iface, a, s.o.A.rho);
+            P.ax[a] = s.fx*invM + g.x + st.x;
+            P.ay[a] = s.fy*invM + g.y + st.y;
+            P.az[a] = D == 3 ? s.fz*invM + g.z + st.z : scalar(0);
+            P.drho[a] = sel.continuity ? s.dr : 0;
+            const std::size_t m = std::size_t(cells.end(a) - cells.begin(a)), mF = cells.nFluidNeighbours(a);
+            out.nearWall[a] = m > mF;
+            out.stranded[a] = mF > 0 && s.sameFluid == 0;
+            if (sel.shifting)
+            {
+                out.gradC[3*a] = s.shift.cx; out.gradC[3*a + 1] = s.shift.cy; out.gradC[3*a + 2] = s.shift.cz;
+            }
+        });
 }
 
 } // namespace
@@ -130,7 +132,10 @@ void momentumPass(const cellList& cells, particleFields& P, const sphModel& mode
                        fluid ? nuOf[P.phase[i]] : (P.patch[i] >= 0 ? wallNoSlip[P.patch[i]] : 1),
                        blending ? iface.dist[i] : scalar(0), scalar(P.phase[i])};
     }
-    forceLoop<D>(cells, P, model, iface, out);
+    out.nearWall.assign(P.nOwned, 0);
+    out.stranded.assign(P.nOwned, 0);
+    if (model.shifting.on) out.gradC.assign(3*P.nOwned, 0);
+    momentumLoop<D>(cells, P, model, iface, out);
 }
 
 #define SPH_INSTANCE(D) \

@@ -5,12 +5,14 @@ Description
     For every fluid particle a, over its list (fluid neighbours, then walls):
         m_a a_a = sum_b [pressure + viscosity] r_ab   (+ m_a g + CSF)
         drho_a/dt = sum_b [density rate]
-    with pressure paper (Eq. 8a) | blended (Eq. 16) | HuAdams; viscosity
-    Cleary (Eq. 8b) | none; density rate none (summation) | continuity |
-    continuity + delta-SPH (Molteni-Colagrossi | Fourtakas); shifting's grad C.
-    Surface tension adds the CSF acceleration. Also per owned fluid particle:
-    near a wall (any wall neighbour) and stranded (fluid neighbours, none of
-    its phase).
+    with the terms of the model's families (forces/terms/momentumTerm.H):
+    pressure paper (Eq. 8a) | blended (Eq. 16) | HuAdams; viscosity Cleary
+    (Eq. 8b) | none; density rate none (summation) | continuity |
+    continuity + delta-SPH (Molteni-Colagrossi | Fourtakas), selected once per
+    evaluation and compiled for the combination; shifting's grad C is a
+    hoisted run-time option. Surface tension adds the CSF acceleration
+    (interface/csf.H). Also per owned fluid particle: near a wall (any wall
+    neighbour) and stranded (fluid neighbours, none of its phase).
 \*---------------------------------------------------------------------------*/
 #pragma once
 

@@ -4,17 +4,17 @@
 
 Description
     The momentum pass (momentumPass.C) sums, for a fluid particle a over its
-    list (fluid neighbours, then walls; seg = fluidSegment or wallSegment at
+    list (fluid neighbours, then walls; Seg = fluidSegment or wallSegment at
     compile time), per pair:
-        s   = Pressure::coefficient<seg>(o, B, VaVb, F, c)
-        Viscosity::add<seg>(s, o, B, VaVb, uabr, r2, F, c)
+        s   = pressure coefficient (pressurePaper | pressureBlended | pressureHuAdams)
+              + clearyViscosity (if viscous)
         f  += s r_ab;  shifting's grad C (particleShifting.H)
-        DensityRate::add<seg>(dr, o, B, uabr, dx, dy, dz, F, c)
+        dr += continuityRate + deltaSPH (with density continuity)
     with o the owner (its packed state A and per-owner constants), B the
-    neighbour's packed state, F grad W's factor, uabr = u_ab . r_ab. The
-    members are selected once per evaluation (selectMomentumTerms) and the loop
-    is compiled for the combination: adding a member adds a header and one
-    line in the selection, not a branch in the loop.
+    neighbour's packed state, F grad W's factor, uabr = u_ab . r_ab. Each term
+    is a small struct in its own header citing its equation (the formulas are
+    pairTerms.H's); the choice among them is made once per evaluation
+    (momentumSelection) and branched on per pair, hoisted.
 \*---------------------------------------------------------------------------*/
 #pragma once
 
