@@ -177,7 +177,7 @@ public:
     const std::uint32_t* end(std::size_t a) const { return nbr_.data() + start_[a + 1]; }
     //- The stored pair values of a, aligned with begin(a)
     const scalar* values(std::size_t a) const { return val_.data() + start_[a]; }
-    std::size_t nPairs() const { return nbr_.size(); }
+    std::size_t nPairs() const { return start_.empty() ? 0 : start_.back(); }
     std::size_t bytes() const;
 
 private:
