@@ -40,13 +40,48 @@ cellList::cellList(const domainBox& box, scalar R, int dim)
 void cellList::countingSort(const std::vector<std::int64_t>& cellOf, std::size_t n,
                             std::vector<std::uint32_t>& cellStart, std::vector<std::uint32_t>& order)
 {
+    // Stable, and the same for any thread count: thread t counts and then places
+    // its block of particles (blocks in index order); each cell's slots go to the
+    // blocks in order, so every particle lands where the serial sort puts it.
     const std::int64_t nc = nCells();
-    cellStart.assign(nc + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++cellStart[cellOf[i] + 1];
-    for (std::int64_t c = 0; c < nc; ++c) cellStart[c + 1] += cellStart[c];
-    countTmp_.assign(cellStart.begin(), cellStart.end() - 1);
+    const int ntMax = n < 4096 ? 1 : omp_get_max_threads();
+    cellStart.resize(nc + 1);
     order.resize(n);
-    for (std::size_t i = 0; i < n; ++i) order[countTmp_[cellOf[i]]++] = std::uint32_t(i);
+    countTmp_.resize(std::size_t(ntMax)*std::size_t(nc));
+    std::vector<std::uint32_t> blockSum(ntMax + 1, 0);
+    #pragma omp parallel num_threads(ntMax)
+    {
+        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+        const std::size_t i0 = n*t/nt, i1 = n*(t + 1)/nt;
+        const std::int64_t c0 = nc*t/nt, c1 = nc*(t + 1)/nt;
+        std::uint32_t* cnt = countTmp_.data() + std::size_t(t)*nc;
+        std::fill(cnt, cnt + nc, 0u);
+        for (std::size_t i = i0; i < i1; ++i) ++cnt[cellOf[i]];
+        #pragma omp barrier
+        std::uint32_t sum = 0;
+        for (std::int64_t c = c0; c < c1; ++c)
+            for (int s = 0; s < nt; ++s) sum += countTmp_[std::size_t(s)*nc + c];
+        blockSum[t + 1] = sum;
+        #pragma omp barrier
+        #pragma omp single
+        for (int s = 0; s < nt; ++s) blockSum[s + 1] += blockSum[s];
+        // cell-major, block-minor offsets: countTmp_ becomes each block's next slot
+        std::uint32_t next = blockSum[t];
+        for (std::int64_t c = c0; c < c1; ++c)
+        {
+            cellStart[c] = next;
+            for (int s = 0; s < nt; ++s)
+            {
+                std::uint32_t& k = countTmp_[std::size_t(s)*nc + c];
+                const std::uint32_t m = k;
+                k = next;
+                next += m;
+            }
+        }
+        #pragma omp barrier
+        for (std::size_t i = i0; i < i1; ++i) order[cnt[cellOf[i]]++] = std::uint32_t(i);
+    }
+    cellStart[nc] = std::uint32_t(n);
 }
 
 void cellList::sortOwned(particleFields& P)
@@ -62,6 +97,7 @@ void cellList::sortOwned(particleFields& P)
         if (!box_.periodic[d]) continue;
         std::vector<scalar>& v = d == 0 ? P.xp : (d == 1 ? P.yp : P.zp);
         const scalar lo = box_.min[d], hi = box_.max[d], L = hi - lo;
+        #pragma omp parallel for schedule(static)
         for (std::size_t i = 0; i < nOwned_; ++i)
         {
             if (v[i] < lo) { v[i] += L; if (v[i] >= hi) v[i] = lo; }   // lo - tiny + L rounds to hi
@@ -162,26 +198,46 @@ std::size_t cellList::makeGhosts(particleFields& P)
     // no one's ghost: its images and other ranks' boxes all lie beyond that depth
     scalar inLo[3], inHi[3];
     for (int d = 0; d < 3; ++d) { inLo[d] = boxMin_[me_][d] + pad; inHi[d] = boxMax_[me_][d] - pad; }
-    for (std::size_t i = 0; i < nOwned_; ++i)
+    // each thread finds the images of its block of particles; the blocks'
+    // lists joined in block order are the serial order (by particle, then target)
+    const int nt = nOwned_ < 4096 ? 1 : omp_get_max_threads();
+    struct found
     {
-        const scalar r[3] = {P.xp[i], P.yp[i], P.zp[i]};
-        bool interior = true;
-        for (int d = 0; d < dim_ && interior; ++d) interior = r[d] >= inLo[d] && r[d] < inHi[d];
-        if (interior) continue;
-        for (const haloTarget& t : targets_)
+        std::vector<std::uint32_t> src;
+        std::vector<Vec3> shift;
+        std::vector<std::vector<std::uint32_t>> remote;
+        std::vector<std::vector<Vec3>> remoteShift;
+    };
+    std::vector<found> part(nt);
+    #pragma omp parallel num_threads(nt)
+    {
+        const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+        found& f = part[t];
+        f.remote.resize(boxMin_.size());
+        f.remoteShift.resize(boxMin_.size());
+        for (std::size_t i = nOwned_*t/nth; i < nOwned_*(t + 1)/nth; ++i)
         {
-            const scalar gx = P.xp[i] + t.shift.x, gy = P.yp[i] + t.shift.y, gz = P.zp[i] + t.shift.z;
-            if (!inDilatedBox(t.proc, gx, gy, gz, pad)) continue;
-            if (t.proc == me_)
+            const scalar r[3] = {P.xp[i], P.yp[i], P.zp[i]};
+            bool interior = true;
+            for (int d = 0; d < dim_ && interior; ++d) interior = r[d] >= inLo[d] && r[d] < inHi[d];
+            if (interior) continue;
+            for (const haloTarget& h : targets_)
             {
-                ghostSource_.push_back(std::uint32_t(i));
-                ghostShift_.push_back(t.shift);
+                const scalar gx = P.xp[i] + h.shift.x, gy = P.yp[i] + h.shift.y, gz = P.zp[i] + h.shift.z;
+                if (!inDilatedBox(h.proc, gx, gy, gz, pad)) continue;
+                if (h.proc == me_) { f.src.push_back(std::uint32_t(i)); f.shift.push_back(h.shift); }
+                else { f.remote[h.proc].push_back(std::uint32_t(i)); f.remoteShift[h.proc].push_back(h.shift); }
             }
-            else
-            {
-                remoteSend_[t.proc].push_back(std::uint32_t(i));
-                remoteShift[t.proc].push_back(t.shift);
-            }
+        }
+    }
+    for (const found& f : part)
+    {
+        ghostSource_.insert(ghostSource_.end(), f.src.begin(), f.src.end());
+        ghostShift_.insert(ghostShift_.end(), f.shift.begin(), f.shift.end());
+        for (std::size_t q = 0; q < boxMin_.size(); ++q)
+        {
+            remoteSend_[q].insert(remoteSend_[q].end(), f.remote[q].begin(), f.remote[q].end());
+            remoteShift[q].insert(remoteShift[q].end(), f.remoteShift[q].begin(), f.remoteShift[q].end());
         }
     }
     // a remote ghost's first record holds what the neighbour search reads: id, kind,
@@ -205,13 +261,14 @@ std::size_t cellList::makeGhosts(particleFields& P)
         }
     }
     const std::size_t ng = ghostSource_.size();
-    P.reserve(nOwned_ + ng);
+    P.appendCopies(ghostSource_);
+    #pragma omp parallel for schedule(static) if (ng > 4096)
     for (std::size_t g = 0; g < ng; ++g)
     {
-        const std::size_t i = P.appendCopy(ghostSource_[g]);
-        P.xp[i] = P.xp[ghostSource_[g]] + ghostShift_[g].x;
-        P.yp[i] = P.yp[ghostSource_[g]] + ghostShift_[g].y;
-        P.zp[i] = P.zp[ghostSource_[g]] + ghostShift_[g].z;
+        const std::size_t i = nOwned_ + g, s = ghostSource_[g];
+        P.xp[i] = P.xp[s] + ghostShift_[g].x;
+        P.yp[i] = P.yp[s] + ghostShift_[g].y;
+        P.zp[i] = P.zp[s] + ghostShift_[g].z;
         P.x[i] = P.xp[i]; P.y[i] = P.yp[i]; P.z[i] = P.zp[i];
     }
     remoteProcs_.clear();
@@ -290,9 +347,25 @@ void cellList::buildIndex(const particleFields& P)
         mkind_[j] = P.kind[i];
         minv_[i] = std::uint32_t(j);
     }
-    fluidPrefix_.assign(n + 1, 0);
-    for (std::size_t j = 0; j < n; ++j)
-        fluidPrefix_[j + 1] = fluidPrefix_[j] + (mkind_[j] != std::int32_t(particleKind::wall));
+    // fluid entries before each entry: block counts, their prefix, then each block's scan
+    fluidPrefix_.resize(n + 1);
+    fluidPrefix_[0] = 0;
+    const int nt = n < 4096 ? 1 : omp_get_max_threads();
+    std::vector<std::uint32_t> blockSum(nt + 1, 0);
+    #pragma omp parallel num_threads(nt)
+    {
+        const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+        const std::size_t j0 = n*t/nth, j1 = n*(t + 1)/nth;
+        std::uint32_t c = 0;
+        for (std::size_t j = j0; j < j1; ++j) c += mkind_[j] != std::int32_t(particleKind::wall);
+        blockSum[t + 1] = c;
+        #pragma omp barrier
+        #pragma omp single
+        for (int s = 0; s < nth; ++s) blockSum[s + 1] += blockSum[s];
+        c = blockSum[t];
+        for (std::size_t j = j0; j < j1; ++j)
+            fluidPrefix_[j + 1] = c += mkind_[j] != std::int32_t(particleKind::wall);
+    }
 }
 
 void cellList::buildNeighbourLists(const particleFields& P)

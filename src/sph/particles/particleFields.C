@@ -40,9 +40,14 @@ namespace
 template<class T>
 void permuteOne(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp)
 {
-    tmp.resize(order.size());
-    for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = v[order[i]];
-    std::copy(tmp.begin(), tmp.end(), v.begin());
+    // a gather then a copy, each element written by one thread: the same for any count
+    const std::size_t n = order.size();
+    tmp.resize(n);
+    #pragma omp parallel for schedule(static) if (n > 4096)
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = v[order[i]];
+    if (n == v.size()) { v.swap(tmp); return; }
+    #pragma omp parallel for schedule(static) if (n > 4096)
+    for (std::size_t i = 0; i < n; ++i) v[i] = tmp[i];
 }
 }
 
@@ -62,6 +67,26 @@ std::size_t particleFields::appendCopy(std::size_t i)
     for (auto& f : intFields()) f.data->push_back((*f.data)[i]);
     for (auto& f : scalarFields()) f.data->push_back((*f.data)[i]);
     return id.size() - 1;
+}
+
+namespace
+{
+template<class T>
+void copyFrom(std::vector<T>& v, std::size_t n0, const std::vector<std::uint32_t>& src)
+{
+    const std::size_t n = src.size();
+    #pragma omp parallel for schedule(static) if (n > 4096)
+    for (std::size_t g = 0; g < n; ++g) v[n0 + g] = v[src[g]];
+}
+}
+
+void particleFields::appendCopies(const std::vector<std::uint32_t>& src)
+{
+    const std::size_t n0 = size();
+    resize(n0 + src.size());
+    copyFrom(id, n0, src);
+    for (auto& f : intFields()) copyFrom(*f.data, n0, src);
+    for (auto& f : scalarFields()) copyFrom(*f.data, n0, src);
 }
 
 void particleFields::append(particleFields& other)

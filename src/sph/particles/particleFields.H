@@ -70,6 +70,8 @@ public:
 
     //- Append a copy of particle i (for ghosts); returns the new index
     std::size_t appendCopy(std::size_t i);
+    //- Append copies of the particles src (for ghosts), in that order
+    void appendCopies(const std::vector<std::uint32_t>& src);
 
     //- Append all of other's particles (every registered field)
     void append(particleFields& other);
