@@ -27,6 +27,7 @@ Usage (system/sphSchemes)
 #include "primitives.H"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,15 @@ inline scalar pow6(scalar x) { const scalar x3 = x*x*x; return x3*x3; }
 
 // The shapes are written without branches (max(0, .) terms), so that pair loops
 // over many neighbours vectorise; values equal the piecewise definitions.
+
+//- max(x, 0) as arithmetic: x + |x| is 2x or +0, both exact, so the same bits as
+//  std::max for every x but -0 (which 1 - q/2 never is). GCC jump-threads the
+//  powers of a std::max into a branch, and a branch with arithmetic is not
+//  if-converted under trapping math: the batch loop of the list build did not
+//  vectorise. Used in Wendland C2 only, whose products are by 2 and 1/2 (exact),
+//  so contracting to fma cannot change its bits in any loop; the other shapes keep
+//  std::max, their code (and so their contraction to fma) as before.
+inline scalar clip0(scalar x) { return 0.5*(x + std::fabs(x)); }
 
 struct quintic
 {
@@ -95,7 +105,7 @@ struct wendlandC2
     static scalar dwdq(scalar q) { return dwdqd<3>(q); }
     static void wAndDwdq(scalar q, scalar& w, scalar& dw)
     {
-        const scalar t = std::max(1 - 0.5*q, scalar(0)), t3 = t*t*t;
+        const scalar t = clip0(1 - 0.5*q), t3 = t*t*t;
         w = t3*t*(2*q + 1);
         dw = -5*q*t3;
     }
