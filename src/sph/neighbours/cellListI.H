@@ -100,11 +100,17 @@ void cellList::buildNeighbourLists(const particleFields& P, Init&& init, Batch&&
             // the first thread's part stays; entries past the total are unused
             if (nbr_.size() < threadCount[nt]) { nbr_.resize(threadCount[nt]); val_.resize(threadCount[nt]); }
         }
-        if (t > 0)
+        if (t > 0) for (std::size_t a = lo; a < hi; ++a) start_[a] += std::uint32_t(threadCount[t]);
+        // the other threads' parts are copied behind it, every thread an equal share
+        const std::size_t rest = threadCount[nt] - threadCount[1];
+        const std::size_t c0 = threadCount[1] + rest*t/nt, c1 = threadCount[1] + rest*(t + 1)/nt;
+        for (int s = 1; s < nt; ++s)
         {
-            for (std::size_t a = lo; a < hi; ++a) start_[a] += std::uint32_t(threadCount[t]);
-            std::copy(buf.begin(), buf.begin() + used, nbr_.begin() + threadCount[t]);
-            std::copy(vals.begin(), vals.begin() + used, val_.begin() + threadCount[t]);
+            const std::size_t s0 = std::max(c0, threadCount[s]), s1 = std::min(c1, threadCount[s + 1]);
+            if (s0 >= s1) continue;
+            const std::size_t o = s0 - threadCount[s];
+            std::copy(threadBuf_[s].begin() + o, threadBuf_[s].begin() + o + (s1 - s0), nbr_.begin() + s0);
+            std::copy(threadVal_[s].begin() + o, threadVal_[s].begin() + o + (s1 - s0), val_.begin() + s0);
         }
     }
     start_[n] = std::uint32_t(threadCount[nt]);
