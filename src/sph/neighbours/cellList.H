@@ -224,6 +224,10 @@ private:
     std::vector<std::vector<std::uint32_t>> threadBuf_;
     std::vector<std::vector<scalar>> threadVal_;
     std::vector<std::uint32_t> countTmp_;
+    //- The list build's thread split of the last step and each range's measured
+    //  seconds per unit of estimated work (balances the next split)
+    std::vector<std::size_t> lastSplit_;
+    std::vector<double> splitScale_;
 
     void countingSort(const std::vector<std::int64_t>& cellOf, std::size_t n,
                       std::vector<std::uint32_t>& cellStart, std::vector<std::uint32_t>& order);

@@ -27,20 +27,33 @@ void cellList::buildNeighbourLists(const particleFields& P, Init&& init, Batch&&
     const std::uint32_t* __restrict mmap = mmap_.data();
 
     // thread ranges of equal estimated work: a fluid particle keeps every
-    // neighbour, a wall only fluid ones and skips cells without fluid (weight 4 : 1)
+    // neighbour, a wall only fluid ones and skips cells without fluid (weight 4 : 1),
+    // each weight scaled by the time per unit of weight its index range's thread took
+    // last step (feedback: the particles hardly move in index order between steps).
+    // Only the split depends on it, never a list or a value.
+    auto weight = [&](std::size_t a) { return kind[a] != wallKind ? 4.0 : 1.0; };
+    const bool scaled = splitScale_.size() == std::size_t(nt);
     std::vector<std::size_t> split(nt + 1, n);
     split[0] = 0;
     {
-        std::size_t total = 0;
-        for (std::size_t a = 0; a < n; ++a) total += kind[a] != wallKind ? 4 : 1;
-        std::size_t acc = 0;
+        double total = 0;
+        int r = 0;
+        for (std::size_t a = 0; a < n; ++a)
+        {
+            while (scaled && r < nt - 1 && a >= lastSplit_[r + 1]) ++r;
+            total += weight(a)*(scaled ? splitScale_[r] : 1.0);
+        }
+        double acc = 0;
         int t = 1;
+        r = 0;
         for (std::size_t a = 0; a < n && t < nt; ++a)
         {
-            acc += kind[a] != wallKind ? 4 : 1;
-            while (t < nt && acc*nt >= total*std::size_t(t)) split[t++] = a + 1;
+            while (scaled && r < nt - 1 && a >= lastSplit_[r + 1]) ++r;
+            acc += weight(a)*(scaled ? splitScale_[r] : 1.0);
+            while (t < nt && acc*nt >= total*t) split[t++] = a + 1;
         }
     }
+    std::vector<double> seconds(nt, 0), work(nt, 0);
 
     #pragma omp parallel num_threads(nt)
     {
@@ -51,6 +64,7 @@ void cellList::buildNeighbourLists(const particleFields& P, Init&& init, Batch&&
         auto& buf = t == 0 ? nbr_ : threadBuf_[t];
         auto& vals = t == 0 ? val_ : threadVal_[t];
         std::size_t used = 0;
+        const double t0 = omp_get_wtime();
         // candidates of one particle, fluid neighbours first: indices, squared distances
         std::vector<std::uint32_t> candF(256), candO(256);
         std::vector<scalar> r2F(256), r2O(256), rowR2(64);
@@ -93,6 +107,8 @@ void cellList::buildNeighbourLists(const particleFields& P, Init&& init, Batch&&
             finish(a, acc);
         }
         threadCount[t + 1] = used;
+        seconds[t] = omp_get_wtime() - t0;
+        for (std::size_t a = lo; a < hi; ++a) work[t] += weight(a);
         #pragma omp barrier
         #pragma omp single
         {
@@ -114,6 +130,14 @@ void cellList::buildNeighbourLists(const particleFields& P, Init&& init, Batch&&
         }
     }
     start_[n] = std::uint32_t(threadCount[nt]);
+    // seconds per unit of weight of each range (a range without work or time: the mean)
+    double sumS = 0, sumW = 0;
+    for (int t = 0; t < nt; ++t) { sumS += seconds[t]; sumW += work[t]; }
+    const double mean = sumW > 0 && sumS > 0 ? sumS/sumW : 1.0;
+    splitScale_.resize(nt);
+    for (int t = 0; t < nt; ++t)
+        splitScale_[t] = work[t] > 0 && seconds[t] > 0 ? seconds[t]/work[t] : mean;
+    lastSplit_ = split;
 }
 
 } // namespace sph
