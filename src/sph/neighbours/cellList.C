@@ -44,7 +44,9 @@ void cellList::countingSort(const std::vector<std::int64_t>& cellOf, std::size_t
     // its block of particles (blocks in index order); each cell's slots go to the
     // blocks in order, so every particle lands where the serial sort puts it.
     const std::int64_t nc = nCells();
-    const int ntMax = n < 4096 ? 1 : omp_get_max_threads();
+    // a histogram per thread: no more threads than keep them within a few times n
+    const std::int64_t byCells = std::max<std::int64_t>(1, std::int64_t(4*n)/std::max<std::int64_t>(nc, 1));
+    const int ntMax = n < 4096 ? 1 : int(std::min<std::int64_t>(omp_get_max_threads(), byCells));
     cellStart.resize(nc + 1);
     order.resize(n);
     countTmp_.resize(std::size_t(ntMax)*std::size_t(nc));
