@@ -177,7 +177,7 @@ public:
     const std::uint32_t* end(std::size_t a) const { return nbr_.data() + start_[a + 1]; }
     //- The stored pair values of a, aligned with begin(a)
     const scalar* values(std::size_t a) const { return val_.data() + start_[a]; }
-    std::size_t nPairs() const { return nbr_.size(); }
+    std::size_t nPairs() const { return start_.empty() ? 0 : start_.back(); }
     std::size_t bytes() const;
 
 private:
@@ -224,6 +224,10 @@ private:
     std::vector<std::vector<std::uint32_t>> threadBuf_;
     std::vector<std::vector<scalar>> threadVal_;
     std::vector<std::uint32_t> countTmp_;
+    //- The list build's thread split of the last step and each range's measured
+    //  seconds per unit of estimated work (balances the next split)
+    std::vector<std::size_t> lastSplit_;
+    std::vector<double> splitScale_;
 
     void countingSort(const std::vector<std::int64_t>& cellOf, std::size_t n,
                       std::vector<std::uint32_t>& cellStart, std::vector<std::uint32_t>& order);
