@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 
 namespace sph
 {
@@ -28,11 +31,20 @@ void densityPass(cellList& cells, particleFields& P, const sphModel& model, cons
             std::size_t k = 0;
             for (; k + 8 <= m; k += 8)
             {
+                // the roots first, vectorised by hand: std::sqrt keeps errno, whose branch
+                // stops the loop below vectorising (IEEE sqrt is exact: the same bits)
+                alignas(32) scalar r[8];
+#if defined(__AVX__)
+                _mm256_store_pd(r, _mm256_sqrt_pd(_mm256_loadu_pd(r2 + k)));
+                _mm256_store_pd(r + 4, _mm256_sqrt_pd(_mm256_loadu_pd(r2 + k + 4)));
+#else
+                for (int j = 0; j < 8; ++j) r[j] = std::sqrt(r2[k + j]);
+#endif
                 #pragma omp simd
                 for (int j = 0; j < 8; ++j)
                 {
                     scalar W, F;
-                    kern.WF(std::sqrt(r2[k + j]), W, F);
+                    kern.WF(r[j], W, F);
                     out[k + j] = wall ? W : F;
                     lane[j] += W;
                 }
