@@ -19,6 +19,7 @@ add_library(sphModels SHARED
     solver/diagnostics.C
     solver/orderedSums.C
     passes/passDeclaration.C
+    passes/passProfile.C
     density/densityPass.C
     forces/momentumPass.C
     forces/particleShifting.C

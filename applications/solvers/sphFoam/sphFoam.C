@@ -71,23 +71,26 @@ try
         stepSize dt;
         loadBalancer balancer(ps);
         timeWriter writer(caseDir, start.timeName);
+        passProfile& prof = solver.profile();    // the loop's stages beside the step's
         while (rt.running())
         {
-            const scalar deltaT = dt.next(rt, solver);
+            const scalar deltaT = prof.time(stage::timeStep, [&] { return dt.next(rt, solver); });
             solver.step(deltaT);
             rt.advance(deltaT);
             solver.setTime(rt.value());
-            solver.checkStability(dt.stable(), dt.reference(), writer.lastWrite());
+            prof.time(stage::statistics,
+                      [&] { solver.checkStability(dt.stable(), dt.reference(), writer.lastWrite()); });
             log.countStep(deltaT, solver);
 
-            balancer.afterStep(log.steps(), rt.timeIndex(), solver, start.P);
-            log.step(rt, solver, start.P, dt.limitedBy(), balancer.nBalances());
-            if (rt.writeTime()) writer.write(rt, solver, start.P, start.meta);
-            if (functions.size())
+            prof.time(stage::loadBalance,
+                      [&] { balancer.afterStep(log.steps(), rt.timeIndex(), solver, start.P); });
+            prof.time(stage::log, [&] { log.step(rt, solver, start.P, dt.limitedBy(), balancer.nBalances()); });
+            if (rt.writeTime()) prof.time(stage::output, [&] { writer.write(rt, solver, start.P, start.meta); });
+            if (functions.size()) prof.time(stage::functionObjects, [&]
             {
                 boundaryState = solver.boundaryState();
                 functions.afterStep(state(), rt.writeTime());
-            }
+            });
         }
         log.summary(solver, functions);
     }

@@ -46,7 +46,7 @@ void reportThreads(std::ostream& os)
     os << "\n";
 }
 
-void runLog::start(const sphSolver& solver, const runTime& rt)
+void runLog::start(sphSolver& solver, const runTime& rt)
 {
     std::cout << "Memory: " << solver.bytesPerParticle() << " bytes per particle" << (Pstream::parRun() ? " (master rank)" : "")
               << "\n\n";
@@ -55,6 +55,7 @@ void runLog::start(const sphSolver& solver, const runTime& rt)
     loopClock0_ = clock_.seconds();
     wallAtLog_ = clock_.seconds();
     Pstream::resetCounters();
+    solver.profile().reset();
 }
 
 void runLog::countStep(scalar dt, const sphSolver& solver)
@@ -183,6 +184,8 @@ void runLog::summary(const sphSolver& solver, const functionObjectList& function
               << s.nThroughWallLayerTotal << " past the first wall-particle layer; "
               << s.nEscapedTotal << " particles left the domain\n";
     functions.reportTiming(std::cout);
+    std::cout << "\n";
+    solver.profile().report(std::cout, loopWall, particleSteps_, omp_get_max_threads()*Pstream::nProcs());
     std::cout << "\n";
     std::cout << "ExecutionTime = " << cpuSeconds() << " s  ClockTime = " << std::lround(clock_.seconds())
               << " s\n\nEnd\n\n";

@@ -16,7 +16,8 @@ Description
         ExecutionTime = <cpu> s  ClockTime = <wall> s
     Before the loop the threads (and ranks) and the memory per particle; after
     it the Run summary (us per particle-step per core), the wall check totals,
-    each function object's timing and the final ExecutionTime.
+    each function object's timing, the Profile block (the loop's time per
+    stage, passProfile.H) and the final ExecutionTime.
     The Parallel line's rates are since the previous block (max over the ranks).
 \*---------------------------------------------------------------------------*/
 #pragma once
@@ -55,8 +56,9 @@ class runLog
 public:
     runLog(const wallClock& clock, const sphModel& model) : clock_(clock), model_(model) {}
 
-    //- The memory line and "Starting time loop"; the loop's clock and counters start
-    void start(const sphSolver& solver, const runTime& rt);
+    //- The memory line and "Starting time loop"; the loop's clock, counters and
+    //  the solver's profile start
+    void start(sphSolver& solver, const runTime& rt);
 
     //- Count a step of size dt just taken
     void countStep(scalar dt, const sphSolver& solver);
@@ -66,7 +68,8 @@ public:
     void step(const runTime& rt, const sphSolver& solver, const particleFields& P,
               const std::string& limitedBy, label nBalances);
 
-    //- After the loop: Run summary, wall check, function objects' timing, End
+    //- After the loop: Run summary, wall check, function objects' timing, Profile, End.
+    //  Parallel: collective (the Profile's maximum over the ranks)
     void summary(const sphSolver& solver, const functionObjectList& functions) const;
 
 private:

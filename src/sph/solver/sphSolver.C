@@ -133,16 +133,22 @@ void sphSolver::initialise()
 
 void sphSolver::step(scalar dt)
 {
-    predict(dt);
+    profile_.time(stage::predict, [&] { predict(dt); });
     stageTime_ = time_ + 0.5*dt;
     evaluate();
-    P_.truncateToOwned();
-    measureCost();
-    correct(dt);
-    if (buffers_.any()) buffers_.relaxReference(P_, dt);
+    profile_.time(stage::correct, [&]
+    {
+        P_.truncateToOwned();
+        measureCost();
+        correct(dt);
+        if (buffers_.any()) buffers_.relaxReference(P_, dt);
+    });
     time_ += dt;
-    afterStep();
-    computeStatistics(model_, P_, momentum_.stranded, cOf_, buffers_.takeMirrorRequests(), stats_);
+    profile_.time(stage::events, [&] { afterStep(); });
+    profile_.time(stage::statistics, [&]
+    {
+        computeStatistics(model_, P_, momentum_.stranded, cOf_, buffers_.takeMirrorRequests(), stats_);
+    });
 }
 
 // ---------------------------------------------------------------- evaluation
@@ -157,13 +163,13 @@ void sphSolver::densityStage(const boundKernel<K, D>& kern)
 {
     // cell sort, periodic ghosts, neighbour lists with the density, and the
     // open-boundary buffers' state: what both the evaluation and the output need
-    cells_.sortOwned(P_);
-    stats_.nGhost = label(cells_.makeGhosts(P_));
+    profile_.time(stage::sortMigrate, [&] { cells_.sortOwned(P_); });
+    stats_.nGhost = profile_.time(stage::ghosts, [&] { return label(cells_.makeGhosts(P_)); });
     stats_.nRemoteGhosts = label(cells_.nRemoteGhosts());
     halo_.ghostsMade();
-    run(densityDecl, [&] { densityPass(cells_, P_, model_, kern); });
+    run(densityDecl, stage::density, [&] { densityPass(cells_, P_, model_, kern); });
     stats_.nPairs = cells_.nPairs();
-    if (buffers_.any()) run(bufferDecl, [&] { buffers_.bufferPass(cells_, P_, kern, stageTime_); });
+    if (buffers_.any()) run(bufferDecl, stage::buffers, [&] { buffers_.bufferPass(cells_, P_, kern, stageTime_); });
 }
 
 template<class K, int D>
@@ -172,10 +178,11 @@ void sphSolver::interfaceStage(const boundKernel<K, D>& kern)
     // colour gradient, distance and normals; with surface tension the normals
     // smoothed, and the curvature
     const auto& st = model_.surfaceTension;
-    run(colourGradientDecl, [&] { colourGradientPass<D>(cells_, P_, model_, iface_); });
+    run(colourGradientDecl, stage::colourGradient, [&] { colourGradientPass<D>(cells_, P_, model_, iface_); });
     if (!st.on) return;
-    normalSmoothingPass(cells_, P_, kern, st.normalSmoothing, iface_, halo_);
-    run(curvatureDecl, [&] { curvaturePass<D>(cells_, P_, st.correctedCurvature, iface_); });
+    profile_.time(stage::normalSmoothing,
+                  [&] { normalSmoothingPass(cells_, P_, kern, st.normalSmoothing, iface_, halo_); });
+    run(curvatureDecl, stage::curvature, [&] { curvaturePass<D>(cells_, P_, st.correctedCurvature, iface_); });
 }
 
 template<class K, int D>
@@ -184,7 +191,7 @@ void sphSolver::evaluateT(const boundKernel<K, D>& kern)
     densityStage(kern);
     if (model_.surfaceTension.on || model_.interfaceBlending) interfaceStage(kern);
     wallStage(kern);
-    run(momentumDecl, [&] { momentumPass<D>(cells_, P_, model_, iface_, nuOf_, momentum_); });
+    run(momentumDecl, stage::momentum, [&] { momentumPass<D>(cells_, P_, model_, iface_, nuOf_, momentum_); });
 }
 
 // ---------------------------------------------------------------- after a step

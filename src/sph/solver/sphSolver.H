@@ -34,6 +34,7 @@ Description
 #include "openBoundaryBuffers.H"
 #include "particleFields.H"
 #include "passDeclaration.H"
+#include "passProfile.H"
 #include "sphModel.H"
 #include "wallPass.H"
 
@@ -109,6 +110,9 @@ public:
     //  FatalError naming the cause, the fix and the last complete time.
     void checkStability(scalar dtStable, scalar dtReference, const std::string& lastWrite) const;
 
+    //- Wall time per stage of the step (and of the loop's stages, timed by its caller)
+    passProfile& profile() { return profile_; }
+    const passProfile& profile() const { return profile_; }
 
 private:
     const sphModel& model_;
@@ -124,6 +128,7 @@ private:
     label nextId_ = 0;
     std::vector<scalar> cost_;
     std::vector<std::size_t> sourceOf_;     // the inlet crossing each new particle of afterStep copies
+    passProfile profile_;
 
     void predict(scalar dt);
     void correct(scalar dt);
@@ -133,7 +138,7 @@ private:
     template<class K, int D> void interfaceStage(const boundKernel<K, D>& kern);
     template<class K, int D> void wallStage(const boundKernel<K, D>&)
     {
-        run(wallDecl, [&] { wallPass<D>(cells_, P_, model_); });
+        run(wallDecl, stage::walls, [&] { wallPass<D>(cells_, P_, model_); });
     }
 
     //- Call fn(boundKernel<K, D>) for the case's kernel and dimension: the one
@@ -147,11 +152,12 @@ private:
             else fn(boundKernel<Kern, 3>(model_.h));
         });
     }
-    //- Run a pass: refresh the stale halo fields it reads, then mark what it produces
-    template<class Fn> void run(const passDeclaration& pass, Fn&& fn)
+    //- Run a pass (timed as stage s): refresh the stale halo fields it reads, then
+    //  mark what it produces
+    template<class Fn> void run(const passDeclaration& pass, stage s, Fn&& fn)
     {
-        halo_.before(pass);
-        fn();
+        profile_.time(stage::halo, [&] { halo_.before(pass); });
+        profile_.time(s, fn);
         halo_.after(pass);
     }
     void afterStep();
