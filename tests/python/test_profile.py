@@ -110,3 +110,21 @@ def test_results_are_those_of_the_reference_build(dambreak):
     assert len(mine) >= 4 and sorted(mine) == sorted(theirs)
     for t in mine:
         assert not differences(theirs[t], mine[t]), f"time {t}"
+
+
+def test_benchmark_prints_and_writes_the_profile(tmp_path):
+    """bin/sphBenchmark: the per-pass profile after the table, and as profile_<stage>_pct in the CSV."""
+    import csv
+    from sphcase import BUILD, ROOT
+    out = tmp_path / "bench.csv"
+    p = subprocess.run([str(ROOT / "bin" / "sphBenchmark"), str(tmp_path / "bench"), "--quick", "--no-peer",
+                        "--build", str(BUILD), "--dims", "2", "--kernels", "wendlandC2", "--out", str(out)],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-2000:]
+    text = p.stdout.split("Per-pass profile:")[1]
+    assert re.search(r"damBreak2D-20k\s+wendlandC2 T1: predict [0-9.]+, ", text), text
+    (rec,) = list(csv.DictReader(open(out)))
+    shares = {k[len("profile_"):-len("_pct")]: float(v) for k, v in rec.items() if k.startswith("profile_")}
+    assert ALWAYS <= set(shares) and not INTERFACE & set(shares), shares
+    assert sum(shares.values()) == pytest.approx(100, abs=0.01)
+    assert shares["momentum"] > 0 and shares["lists+density"] > 0
