@@ -13,8 +13,10 @@ Description
     particles, the solver and the function objects, then runs the time loop;
     physics is in src/sph, the run's pieces beside it: the start state
     (solver/startState.H), the step size (timeIntegration/stepSize.H), load
-    balancing (parallel/loadBalancer.H), the log (solver/runLog.H), the written
-    times (solver/timeWriter.H) and -postProcess (functionObjects/postProcessRun.H).
+    balancing (parallel/loadBalancer.H), the log (solver/runLog.H) with the time
+    per stage (passes/passProfile.H: the loop's stages are timed here, the
+    step's in the solver), the written times (solver/timeWriter.H) and
+    -postProcess (functionObjects/postProcessRun.H).
 \*---------------------------------------------------------------------------*/
 #include "argList.H"
 #include "functionObject.H"

@@ -8,10 +8,14 @@ Description
     open-boundary buffers, colour gradient, normal smoothing, curvature, wall
     pass, momentum pass, halo refreshes, correct, events, statistics with the
     blow-up check) and the loop's (time-step control, load balance, log,
-    output writes, function objects). Two steady_clock reads per stage per step, tens of nanoseconds
-    against milliseconds per step; the clock is only read, so no result
-    changes. Only the outermost open stage counts: the density and wall
-    passes an output write runs (updateOutputFields) are the write's time.
+    output writes, function objects). Two steady_clock reads per stage and
+    step: about 0.12 us a stage, 2 us a step of 16 stages, against
+    milliseconds a step (0.03 % of a 20 000-particle 2D step at 0.3 us per
+    particle-step); the clock is only read, so no result changes. Only the
+    outermost open stage counts: the density and wall passes an output write
+    runs (updateOutputFields) are the write's time. The halo refreshes of
+    the passes the solver runs are "halo"; normal smoothing refreshes its own
+    (they are in "smoothing"), the ghosts' set-up is "ghosts".
 
     The block (runLog::summary):
         Profile: stage  seconds  % of loop  us per particle-step per core
