@@ -13,8 +13,10 @@ Description
     particles, the solver and the function objects, then runs the time loop;
     physics is in src/sph, the run's pieces beside it: the start state
     (solver/startState.H), the step size (timeIntegration/stepSize.H), load
-    balancing (parallel/loadBalancer.H), the log (solver/runLog.H), the written
-    times (solver/timeWriter.H) and -postProcess (functionObjects/postProcessRun.H).
+    balancing (parallel/loadBalancer.H), the log (solver/runLog.H) with the time
+    per stage (passes/passProfile.H: the loop's stages are timed here, the
+    step's in the solver), the written times (solver/timeWriter.H) and
+    -postProcess (functionObjects/postProcessRun.H).
 \*---------------------------------------------------------------------------*/
 #include "argList.H"
 #include "functionObject.H"
@@ -71,23 +73,26 @@ try
         stepSize dt;
         loadBalancer balancer(ps);
         timeWriter writer(caseDir, start.timeName);
+        passProfile& prof = solver.profile();    // the loop's stages beside the step's
         while (rt.running())
         {
-            const scalar deltaT = dt.next(rt, solver);
+            const scalar deltaT = prof.time(stage::timeStep, [&] { return dt.next(rt, solver); });
             solver.step(deltaT);
             rt.advance(deltaT);
             solver.setTime(rt.value());
-            solver.checkStability(dt.stable(), dt.reference(), writer.lastWrite());
+            prof.time(stage::statistics,
+                      [&] { solver.checkStability(dt.stable(), dt.reference(), writer.lastWrite()); });
             log.countStep(deltaT, solver);
 
-            balancer.afterStep(log.steps(), rt.timeIndex(), solver, start.P);
-            log.step(rt, solver, start.P, dt.limitedBy(), balancer.nBalances());
-            if (rt.writeTime()) writer.write(rt, solver, start.P, start.meta);
-            if (functions.size())
+            prof.time(stage::loadBalance,
+                      [&] { balancer.afterStep(log.steps(), rt.timeIndex(), solver, start.P); });
+            prof.time(stage::log, [&] { log.step(rt, solver, start.P, dt.limitedBy(), balancer.nBalances()); });
+            if (rt.writeTime()) prof.time(stage::output, [&] { writer.write(rt, solver, start.P, start.meta); });
+            if (functions.size()) prof.time(stage::functionObjects, [&]
             {
                 boundaryState = solver.boundaryState();
                 functions.afterStep(state(), rt.writeTime());
-            }
+            });
         }
         log.summary(solver, functions);
     }
