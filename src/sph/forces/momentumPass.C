@@ -1,5 +1,6 @@
 // sph4foam: the momentum pass (momentumPass.H): the packed neighbour state, the
-// model's terms, and the loop over the pairs on the pair-loop engine.
+// model's terms, and the loop over the pairs on the pair-loop engine, compiled
+// for the selected combination of terms.
 #include "momentumPass.H"
 #include "csf.H"
 #include "pairLoop.H"
@@ -12,6 +13,7 @@
 #include "terms/pressureHuAdams.H"
 #include "terms/pressurePaper.H"
 
+#include <type_traits>
 
 namespace sph
 {
@@ -27,25 +29,13 @@ struct ownerSums
     label sameFluid = 0;
 };
 
-//- The model's members, as hoisted run-time choices: the loop below branches on
-//  them per pair as the loop before the families did (a loop compiled per
-//  combination rounds differently: the compiler fuses other products into FMAs)
-struct momentumSelection
-{
-    bool huAdams, blending, viscous, continuity, diffusion;
-    deltaSPH diffusionTerm;
-    bool shifting, surfaceTension;
+//- The density rate family: summation (no rate), continuity, continuity + delta-SPH
+enum class densityRate { none, continuity, diffusive };
 
-    explicit momentumSelection(const sphModel& model)
-        : huAdams(model.pressureForce == "HuAdams"), blending(model.interfaceBlending),
-          viscous(model.viscosity), continuity(model.density == densityMode::continuity),
-          diffusion(continuity && model.diffusion != densityDiffusion::none),
-          diffusionTerm{model.diffusion == densityDiffusion::fourtakas},
-          shifting(model.shifting.on), surfaceTension(model.surfaceTension.on)
-    {}
-};
-
-template<int D>
+//- The loop for one combination of terms (Pressure, Viscous, Rate known at
+//  compile time: no per-pair branch on them); shifting and surface tension stay
+//  hoisted run-time options (opt-in, per pair a predicted branch)
+template<int D, class Pressure, bool Viscous, densityRate Rate>
 void momentumLoop(const cellList& cells, particleFields& P, const sphModel& model, const interfaceFields& iface,
                   momentumState& out)
 {
@@ -54,7 +44,8 @@ void momentumLoop(const cellList& cells, particleFields& P, const sphModel& mode
     const momentumConstants c{1/(3*model.h), model.clearyK > 0 ? model.clearyK : pairTerms::clearyK(D),
                               0.01*model.h*model.h, model.g};
     const scalar diffBase = 2*model.delta*model.h;
-    const momentumSelection sel(model);
+    const deltaSPH diffusionTerm{model.diffusion == densityDiffusion::fourtakas};
+    const bool shifting = model.shifting.on, surfaceTension = model.surfaceTension.on;
     const Vec3 g = model.g;
     // dynamic: particles differ in cost; each particle's sum is its own, so the
     // result does not depend on the schedule
@@ -78,37 +69,58 @@ void momentumLoop(const cellList& cells, particleFields& P, const sphModel& mode
             const packedState& B = pk[nb.b];
             const scalar F = nb.value, dx = nb.dx, dy = nb.dy, dz = nb.dz;
             const scalar VaVb = A.V*B.V;
-            scalar f = sel.huAdams ? pressureHuAdams::coefficient<Seg>(s.o, B, VaVb, F, c)
-                     : (Seg::value && sel.blending) ? pressureBlended::coefficient<Seg>(s.o, B, VaVb, F, c)
-                     : pressurePaper::coefficient<Seg>(s.o, B, VaVb, F, c);
+            scalar f = Pressure::template coefficient<Seg>(s.o, B, VaVb, F, c);
             const scalar uabr = (A.ux - B.ux)*dx + (A.uy - B.uy)*dy + (D == 3 ? (A.uz - B.uz)*dz : scalar(0));
-            if (sel.viscous) f += clearyViscosity::coefficient<Seg>(s.o, B, VaVb, uabr, nb.r2, F, c);
-            s.fx += f*dx; s.fy += f*dy; s.fz += f*dz;
-            if (sel.shifting) s.shift.add(B.V, F, dx, dy, dz);
-            if (Seg::value) s.sameFluid += B.phase == A.phase;
-            if (sel.continuity)
-            {
-                continuityRate::add<Seg>(s.dr, s.o, B, uabr, F);
-                if (Seg::value && sel.diffusion) sel.diffusionTerm.add<Seg>(s.dr, s.o, B, dx, dy, dz, F, c);
-            }
+            if constexpr (Viscous) f += clearyViscosity::coefficient<Seg>(s.o, B, VaVb, uabr, nb.r2, F, c);
+            s.fx += f*dx; s.fy += f*dy;
+            if constexpr (D == 3) s.fz += f*dz;
+            if (shifting) s.shift.add(B.V, F, dx, dy, dz);
+            if constexpr (Seg::value) s.sameFluid += B.phase == A.phase;
+            if constexpr (Rate != densityRate::none) continuityRate::add<Seg>(s.dr, s.o, B, uabr, F);
+            if constexpr (Seg::value && Rate == densityRate::diffusive)
+                diffusionTerm.add<Seg>(s.dr, s.o, B, dx, dy, dz, F, c);
         },
         [&](std::size_t a, const ownerSums& s)
         {
             const scalar invM = 1/P.m[a];
             Vec3 st;            // surface tension: sigma kappa grad c / rho
-            if (sel.surfaceTension) st = csfAcceleration(iface, a, s.o.A.rho);
+            if (surfaceTension) st = csfAcceleration(iface, a, s.o.A.rho);
             P.ax[a] = s.fx*invM + g.x + st.x;
             P.ay[a] = s.fy*invM + g.y + st.y;
             P.az[a] = D == 3 ? s.fz*invM + g.z + st.z : scalar(0);
-            P.drho[a] = sel.continuity ? s.dr : 0;
+            P.drho[a] = s.dr;
             const std::size_t m = std::size_t(cells.end(a) - cells.begin(a)), mF = cells.nFluidNeighbours(a);
             out.nearWall[a] = m > mF;
             out.stranded[a] = mF > 0 && s.sameFluid == 0;
-            if (sel.shifting)
+            if (shifting)
             {
                 out.gradC[3*a] = s.shift.cx; out.gradC[3*a + 1] = s.shift.cy; out.gradC[3*a + 2] = s.shift.cz;
             }
         });
+}
+
+//- Calls f with the model's members as types, once per evaluation (3 x 2 x 3
+//  loops per dimension)
+template<class Fn>
+void selectTerms(const sphModel& model, Fn&& f)
+{
+    auto viscous = [&](auto pressure, auto rate)
+    {
+        if (model.viscosity) f(pressure, std::true_type{}, rate);
+        else f(pressure, std::false_type{}, rate);
+    };
+    auto withRate = [&](auto pressure)
+    {
+        using R = std::integral_constant<densityRate, densityRate::none>;
+        using C = std::integral_constant<densityRate, densityRate::continuity>;
+        using X = std::integral_constant<densityRate, densityRate::diffusive>;
+        if (model.density != densityMode::continuity) viscous(pressure, R{});
+        else if (model.diffusion == densityDiffusion::none) viscous(pressure, C{});
+        else viscous(pressure, X{});
+    };
+    if (model.pressureForce == "HuAdams") withRate(pressureHuAdams{});
+    else if (model.interfaceBlending) withRate(pressureBlended{});
+    else withRate(pressurePaper{});
 }
 
 } // namespace
@@ -135,7 +147,11 @@ void momentumPass(const cellList& cells, particleFields& P, const sphModel& mode
     out.nearWall.assign(P.nOwned, 0);
     out.stranded.assign(P.nOwned, 0);
     if (model.shifting.on) out.gradC.assign(3*P.nOwned, 0);
-    momentumLoop<D>(cells, P, model, iface, out);
+    selectTerms(model, [&](auto pressure, auto viscous, auto rate)
+    {
+        momentumLoop<D, decltype(pressure), decltype(viscous)::value, decltype(rate)::value>(cells, P, model,
+                                                                                             iface, out);
+    });
 }
 
 #define SPH_INSTANCE(D) \

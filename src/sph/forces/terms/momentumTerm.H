@@ -14,7 +14,8 @@ Description
     neighbour's packed state, F grad W's factor, uabr = u_ab . r_ab. Each term
     is a small struct in its own header citing its equation (the formulas are
     pairTerms.H's); the choice among them is made once per evaluation
-    (momentumSelection) and branched on per pair, hoisted.
+    (momentumPass.C's selectTerms) and the loop compiled for it: a term is a
+    type, not a branch per pair.
 \*---------------------------------------------------------------------------*/
 #pragma once
 
