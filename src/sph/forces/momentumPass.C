@@ -47,6 +47,8 @@ void momentumLoop(const cellList& cells, particleFields& P, const sphModel& mode
     const deltaSPH diffusionTerm{model.diffusion == densityDiffusion::fourtakas};
     const bool shifting = model.shifting.on, surfaceTension = model.surfaceTension.on;
     const Vec3 g = model.g;
+    std::vector<hydrostaticSeries> hydroOf;
+    if (diffusionTerm.hydrostatic) for (const auto& ph : model.phases) hydroOf.emplace_back(ph.eos);
     // dynamic: particles differ in cost; each particle's sum is its own, so the
     // result does not depend on the schedule
     forEachPair<D>(cells, P, loopOptions{owners::fluid, listSegment::allNeighbours, true, 256},
@@ -58,6 +60,7 @@ void momentumLoop(const cellList& cells, particleFields& P, const sphModel& mode
             s.o.eos = &model.phases[P.phase[a]].eos;
             s.o.diffCoeff = diffBase*s.o.eos->c;
             s.o.muWall = s.o.A.rho*s.o.A.nu;
+            if (diffusionTerm.hydrostatic) s.o.hydro = hydroOf[P.phase[a]];
             return s;
         },
         [&](ownerSums& s, std::size_t, const neighbour& nb, auto seg)

@@ -8,7 +8,8 @@
 Description
     Within a phase only: across an interface the density jump is physical.
     The hydrostatic difference between b and a follows from
-    p_b - p_a = rho0 g . (r_b - r_a) through the phase's equation of state.
+    p_b - p_a = rho0 g . (r_b - r_a) through the phase's equation of state
+    (hydrostaticSeries.H, the owner's o.hydro).
 \*---------------------------------------------------------------------------*/
 #pragma once
 
@@ -27,7 +28,7 @@ struct deltaSPH
     {
         if (!(Seg::value && B.phase == o.A.phase)) return;
         scalar drho = B.rho - o.A.rho;
-        if (hydrostatic) drho -= o.eos->hydrostaticDensityDifference(-o.eos->rho0*(c.g.x*dx + c.g.y*dy + c.g.z*dz));
+        if (hydrostatic) drho -= o.hydro(c.g.x*dx + c.g.y*dy + c.g.z*dz);
         dr += pairTerms::densityDiffusion(o.diffCoeff, B.V, drho, F);
     }
 };

@@ -19,6 +19,7 @@ Description
 \*---------------------------------------------------------------------------*/
 #pragma once
 
+#include "hydrostaticSeries.H"
 #include "pairTerms.H"
 #include "taitEoS.H"
 
@@ -45,6 +46,7 @@ struct momentumOwner
     const taitEoS* eos;     // a's phase
     scalar diffCoeff;       // 2 delta h c0 of a's phase
     scalar muWall;          // rho_a nu_a: the dynamic viscosity against a no-slip wall
+    hydrostaticSeries hydro;    // Fourtakas' rho_H of a's phase (with that diffusion only)
 };
 
 } // namespace sph
