@@ -30,7 +30,8 @@ struct ownerSums
 };
 
 //- The density rate family: summation (no rate), continuity, continuity + delta-SPH
-enum class densityRate { none, continuity, diffusive };
+//  (Molteni-Colagrossi or Fourtakas)
+enum class densityRate { none, continuity, molteniColagrossi, fourtakas };
 
 //- The loop for one combination of terms (Pressure, Viscous, Rate known at
 //  compile time: no per-pair branch on them); shifting and surface tension stay
@@ -44,11 +45,10 @@ void momentumLoop(const cellList& cells, particleFields& P, const sphModel& mode
     const momentumConstants c{1/(3*model.h), model.clearyK > 0 ? model.clearyK : pairTerms::clearyK(D),
                               0.01*model.h*model.h, model.g};
     const scalar diffBase = 2*model.delta*model.h;
-    const deltaSPH diffusionTerm{model.diffusion == densityDiffusion::fourtakas};
     const bool shifting = model.shifting.on, surfaceTension = model.surfaceTension.on;
     const Vec3 g = model.g;
     std::vector<hydrostaticSeries> hydroOf;
-    if (diffusionTerm.hydrostatic) for (const auto& ph : model.phases) hydroOf.emplace_back(ph.eos);
+    if (Rate == densityRate::fourtakas) for (const auto& ph : model.phases) hydroOf.emplace_back(ph.eos);
     // dynamic: particles differ in cost; each particle's sum is its own, so the
     // result does not depend on the schedule
     forEachPair<D>(cells, P, loopOptions{owners::fluid, listSegment::allNeighbours, true, 256},
@@ -60,7 +60,7 @@ void momentumLoop(const cellList& cells, particleFields& P, const sphModel& mode
             s.o.eos = &model.phases[P.phase[a]].eos;
             s.o.diffCoeff = diffBase*s.o.eos->c;
             s.o.muWall = s.o.A.rho*s.o.A.nu;
-            if (diffusionTerm.hydrostatic) s.o.hydro = hydroOf[P.phase[a]];
+            if constexpr (Rate == densityRate::fourtakas) s.o.hydro = hydroOf[P.phase[a]];
             return s;
         },
         [&](ownerSums& s, std::size_t, const neighbour& nb, auto seg)
@@ -80,8 +80,8 @@ void momentumLoop(const cellList& cells, particleFields& P, const sphModel& mode
             if (shifting) s.shift.add(B.V, F, dx, dy, dz);
             if constexpr (Seg::value) s.sameFluid += B.phase == A.phase;
             if constexpr (Rate != densityRate::none) continuityRate::add<Seg>(s.dr, s.o, B, uabr, F);
-            if constexpr (Seg::value && Rate == densityRate::diffusive)
-                diffusionTerm.add<Seg>(s.dr, s.o, B, dx, dy, dz, F, c);
+            if constexpr (Seg::value && Rate >= densityRate::molteniColagrossi)
+                deltaSPH<Rate == densityRate::fourtakas>::template add<Seg>(s.dr, s.o, B, dx, dy, dz, F, c);
         },
         [&](std::size_t a, const ownerSums& s)
         {
@@ -102,7 +102,7 @@ void momentumLoop(const cellList& cells, particleFields& P, const sphModel& mode
         });
 }
 
-//- Calls f with the model's members as types, once per evaluation (3 x 2 x 3
+//- Calls f with the model's members as types, once per evaluation (3 x 2 x 4
 //  loops per dimension)
 template<class Fn>
 void selectTerms(const sphModel& model, Fn&& f)
@@ -116,10 +116,12 @@ void selectTerms(const sphModel& model, Fn&& f)
     {
         using R = std::integral_constant<densityRate, densityRate::none>;
         using C = std::integral_constant<densityRate, densityRate::continuity>;
-        using X = std::integral_constant<densityRate, densityRate::diffusive>;
+        using M = std::integral_constant<densityRate, densityRate::molteniColagrossi>;
+        using H = std::integral_constant<densityRate, densityRate::fourtakas>;
         if (model.density != densityMode::continuity) viscous(pressure, R{});
         else if (model.diffusion == densityDiffusion::none) viscous(pressure, C{});
-        else viscous(pressure, X{});
+        else if (model.diffusion == densityDiffusion::molteniColagrossi) viscous(pressure, M{});
+        else viscous(pressure, H{});
     };
     if (model.pressureForce == "HuAdams") withRate(pressureHuAdams{});
     else if (model.interfaceBlending) withRate(pressureBlended{});

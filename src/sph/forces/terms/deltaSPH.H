@@ -18,17 +18,17 @@ Description
 namespace sph
 {
 
+//- Hydrostatic: Fourtakas (true) or Molteni-Colagrossi, a compile-time choice
+template<bool Hydrostatic>
 struct deltaSPH
 {
-    bool hydrostatic;       // Fourtakas (true) or Molteni-Colagrossi
-
     template<class Seg>
-    void add(scalar& dr, const momentumOwner& o, const packedState& B, scalar dx, scalar dy, scalar dz,
-             scalar F, const momentumConstants& c) const
+    static void add(scalar& dr, const momentumOwner& o, const packedState& B, scalar dx, scalar dy, scalar dz,
+                    scalar F, const momentumConstants& c)
     {
         if (!(Seg::value && B.phase == o.A.phase)) return;
         scalar drho = B.rho - o.A.rho;
-        if (hydrostatic) drho -= o.hydro(c.g.x*dx + c.g.y*dy + c.g.z*dz);
+        if constexpr (Hydrostatic) drho -= o.hydro(c.g.x*dx + c.g.y*dy + c.g.z*dz);
         dr += pairTerms::densityDiffusion(o.diffCoeff, B.V, drho, F);
     }
 };
