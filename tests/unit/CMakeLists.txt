@@ -6,6 +6,7 @@ sph_unit_test(testNeighbours sphModels)
 sph_unit_test(testIntegrator sphModels)
 sph_unit_test(testDictionary sphCore)
 sph_unit_test(testMomentum sphModels)
+sph_unit_test(testHydrostaticSeries sphModels)
 sph_unit_test(testCompaction sphModels)
 # the portable (non-AVX-512) compaction path, whatever this machine has
 target_compile_options(testCompaction PRIVATE -mno-avx512f)
