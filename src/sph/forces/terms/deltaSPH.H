@@ -8,7 +8,8 @@
 Description
     Within a phase only: across an interface the density jump is physical.
     The hydrostatic difference between b and a follows from
-    p_b - p_a = rho0 g . (r_b - r_a) through the phase's equation of state.
+    p_b - p_a = rho0 g . (r_b - r_a) through the phase's equation of state
+    (hydrostaticSeries.H, the owner's o.hydro).
 \*---------------------------------------------------------------------------*/
 #pragma once
 
@@ -17,17 +18,17 @@ Description
 namespace sph
 {
 
+//- Hydrostatic: Fourtakas (true) or Molteni-Colagrossi, a compile-time choice
+template<bool Hydrostatic>
 struct deltaSPH
 {
-    bool hydrostatic;       // Fourtakas (true) or Molteni-Colagrossi
-
     template<class Seg>
-    void add(scalar& dr, const momentumOwner& o, const packedState& B, scalar dx, scalar dy, scalar dz,
-             scalar F, const momentumConstants& c) const
+    static void add(scalar& dr, const momentumOwner& o, const packedState& B, scalar dx, scalar dy, scalar dz,
+                    scalar F, const momentumConstants& c)
     {
         if (!(Seg::value && B.phase == o.A.phase)) return;
         scalar drho = B.rho - o.A.rho;
-        if (hydrostatic) drho -= o.eos->hydrostaticDensityDifference(-o.eos->rho0*(c.g.x*dx + c.g.y*dy + c.g.z*dz));
+        if constexpr (Hydrostatic) drho -= o.hydro(c.g.x*dx + c.g.y*dy + c.g.z*dz);
         dr += pairTerms::densityDiffusion(o.diffCoeff, B.V, drho, F);
     }
 };

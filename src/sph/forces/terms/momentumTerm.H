@@ -14,10 +14,12 @@ Description
     neighbour's packed state, F grad W's factor, uabr = u_ab . r_ab. Each term
     is a small struct in its own header citing its equation (the formulas are
     pairTerms.H's); the choice among them is made once per evaluation
-    (momentumSelection) and branched on per pair, hoisted.
+    (momentumPass.C's selectTerms) and the loop compiled for it: a term is a
+    type, not a branch per pair.
 \*---------------------------------------------------------------------------*/
 #pragma once
 
+#include "hydrostaticSeries.H"
 #include "pairTerms.H"
 #include "taitEoS.H"
 
@@ -44,6 +46,7 @@ struct momentumOwner
     const taitEoS* eos;     // a's phase
     scalar diffCoeff;       // 2 delta h c0 of a's phase
     scalar muWall;          // rho_a nu_a: the dynamic viscosity against a no-slip wall
+    hydrostaticSeries hydro;    // Fourtakas' rho_H of a's phase (with that diffusion only)
 };
 
 } // namespace sph
