@@ -123,7 +123,7 @@ void selectTerms(const sphModel& model, Fn&& f)
         else if (model.diffusion == densityDiffusion::molteniColagrossi) viscous(pressure, M{});
         else viscous(pressure, H{});
     };
-    if (model.pressureForce == "HuAdams") withRate(pressureHuAdams{});
+    if (model.pressureForce == pressureForceModel::HuAdams) withRate(pressureHuAdams{});
     else if (model.interfaceBlending) withRate(pressureBlended{});
     else withRate(pressurePaper{});
 }

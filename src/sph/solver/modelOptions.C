@@ -66,11 +66,11 @@ const choiceTable<bool>& viscosities()
     return t;
 }
 
-const choiceTable<word>& pressureForces()
+const choiceTable<pressureForceModel>& pressureForces()
 {
-    static const choiceTable<word> t{
-        {"paper", {"paper", "-V_a V_b (p_a + p_b) grad W (Eq. 8a)"}},
-        {"HuAdams", {"HuAdams", "-(V_a^2 + V_b^2) (rho_b p_a + rho_a p_b)/(rho_a + rho_b) grad W (Hu and Adams 2006)"}}};
+    static const choiceTable<pressureForceModel> t{
+        {"paper", {pressureForceModel::paper, "-V_a V_b (p_a + p_b) grad W (Eq. 8a)"}},
+        {"HuAdams", {pressureForceModel::HuAdams, "-(V_a^2 + V_b^2) (rho_b p_a + rho_a p_b)/(rho_a + rho_b) grad W (Hu and Adams 2006)"}}};
     return t;
 }
 

@@ -56,7 +56,7 @@ const choiceTable<word>& modes();                       // model
 const choiceTable<densityMode>& densities();            // density
 const choiceTable<densityDiffusion>& densityDiffusions(); // densityDiffusion.type
 const choiceTable<bool>& viscosities();                 // viscosity: Cleary?
-const choiceTable<word>& pressureForces();              // pressureForce
+const choiceTable<pressureForceModel>& pressureForces();              // pressureForce
 const choiceTable<bool>& interfacePressures();          // interfacePressure: blended?
 const choiceTable<word>& clearyCoefficients();          // clearyCoefficient
 const choiceTable<bool>& surfaceTensions();             // surfaceTension.model: CSF?

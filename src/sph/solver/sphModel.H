@@ -154,6 +154,7 @@ struct phaseModel
 enum class densityMode { summation, continuity };
 enum class densityDiffusion { none, molteniColagrossi, fourtakas };
 enum class wallBoundary { noSlip, freeSlip };
+enum class pressureForceModel { paper, HuAdams };
 
 struct wallPatch
 {
@@ -237,7 +238,7 @@ struct sphModel
     densityDiffusion diffusion = densityDiffusion::none;
     scalar delta = 0.1;
     bool viscosity = true;
-    word pressureForce = "paper";   // paper (Eq. 8a) | HuAdams
+    pressureForceModel pressureForce = pressureForceModel::paper;   // paper (Eq. 8a) | HuAdams
     bool interfaceBlending = false; // Eq. 16 inside the transition band
     surfaceTensionModel surfaceTension;
     word clearyCoefficient = "lattice";
